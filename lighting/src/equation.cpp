@@ -1,0 +1,340 @@
+// The lighting equation per vertex: the generic path for both arithmetic modes. It branches on
+// the key at run time; specialised kernels are checked against it.
+#include "fixedlight/lighting/equation.h"
+
+#include <cmath>
+
+#include "fixedlight/lighting/fp_env.h"
+#include "mesa_ops.h"
+
+namespace fl::lighting {
+namespace {
+
+// The material of one face at one vertex: the state's, per-vertex glMaterial values, and the
+// vertex colour for the properties colour material tracks.
+template <class T>
+Material material_at(const DerivedLighting<T>& d, std::span<const MaterialPair> per_vertex,
+                     const LightingInput<T>& v, int face) {
+  Material m = d.material[face];
+  const MaterialMask pv = d.key.per_vertex_material;
+  if (pv != 0 && v.material < per_vertex.size()) {
+    const Material& src = per_vertex[v.material][face];
+    if (pv & material_bit(MaterialProperty::Ambient, face)) m.ambient = src.ambient;
+    if (pv & material_bit(MaterialProperty::Diffuse, face)) m.diffuse = src.diffuse;
+    if (pv & material_bit(MaterialProperty::Specular, face)) m.specular = src.specular;
+    if (pv & material_bit(MaterialProperty::Emission, face)) m.emission = src.emission;
+    if (pv & material_bit(MaterialProperty::Shininess, face)) m.shininess = src.shininess;
+  }
+  const MaterialMask cm = d.key.color_material;
+  if (cm & material_bit(MaterialProperty::Ambient, face)) m.ambient = v.color;
+  if (cm & material_bit(MaterialProperty::Diffuse, face)) m.diffuse = v.color;
+  if (cm & material_bit(MaterialProperty::Specular, face)) m.specular = v.color;
+  if (cm & material_bit(MaterialProperty::Emission, face)) m.emission = v.color;
+  return m;
+}
+
+constexpr MaterialMask kSceneColorBits(int face) {
+  return static_cast<MaterialMask>(material_bit(MaterialProperty::Emission, face) |
+                                   material_bit(MaterialProperty::Ambient, face) |
+                                   material_bit(MaterialProperty::Diffuse, face));
+}
+
+// ------------------------------------------------------------------------------------------
+// Float mode: the program of ffvertex_prog.c build_lighting(), operation by operation.
+
+void light_one_face_float(const LightingKey& key, uint32_t variations, const Vec4f& lit_in_dots,
+                          bool has_att, float att, const Vec4f& ambient, const Vec4f& diffuse,
+                          const Vec4f& specular, Vec4f& col0, Vec4f& col1, bool separate) {
+  Vec4f lit;
+  if (has_att) {
+    // LIT lit, dots; MUL lit, lit, att; MAD col0, lit.x, ambient, col0
+    if (key.shininess_zero && !(variations & kMesaShininessZeroLitExponent)) {
+      // GL 2.1 2.14.1: with shininess 0 the specular factor is (n.h)^0 = 1 whenever n.VP > 0.
+      // Mesa's program keeps dots = (n.VP, n.VP, n.VP, n.VP) under the shininess-zero key and
+      // still runs LIT when the light is attenuated or a spot, so its exponent becomes n.VP:
+      // pow(max(n.VP, 0), n.VP) (ffvertex_prog.c build_lighting). A known reference defect;
+      // the engine keeps the spec's factor.
+      const float d = lit_in_dots.x;
+      lit = {1.0f, mesa::max(d, 0.0f), d > 0.0f ? 1.0f : 0.0f, 1.0f};
+    } else {
+      lit = mesa::lit(lit_in_dots);
+    }
+    lit = {lit.x * att, lit.y * att, lit.z * att, lit.w * att};
+    col0 = {mesa::mad(lit.x, ambient.x, col0.x), mesa::mad(lit.x, ambient.y, col0.y),
+            mesa::mad(lit.x, ambient.z, col0.z), mesa::mad(lit.x, ambient.w, col0.w)};
+  } else {
+    if (!key.shininess_zero) {
+      lit = mesa::lit(lit_in_dots);
+    } else {
+      // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots.z
+      const Vec4f& s = lit_in_dots;
+      lit = {mesa::max(0.0f, s.x), mesa::max(0.0f, s.y), mesa::slt(0.0f, s.z), mesa::max(1.0f, s.w)};
+    }
+    // ADD col0, ambient, col0
+    col0 = {ambient.x + col0.x, ambient.y + col0.y, ambient.z + col0.z, ambient.w + col0.w};
+  }
+  // MAD col0, lit.y, diffuse, col0; MAD col1, lit.z, specular, col1 (col1 aliases col0 when the
+  // colour is single, so the specular term accumulates onto the diffuse sum of the same light).
+  col0 = {mesa::mad(lit.y, diffuse.x, col0.x), mesa::mad(lit.y, diffuse.y, col0.y),
+          mesa::mad(lit.y, diffuse.z, col0.z), mesa::mad(lit.y, diffuse.w, col0.w)};
+  Vec4f& c1 = separate ? col1 : col0;
+  c1 = {mesa::mad(lit.z, specular.x, c1.x), mesa::mad(lit.z, specular.y, c1.y),
+        mesa::mad(lit.z, specular.z, c1.z), mesa::mad(lit.z, specular.w, c1.w)};
+}
+
+void light_vertex_float(const DerivedLighting<float>& d, std::span<const MaterialPair> pvm,
+                        const LightingInput<float>& v, LitColor<float>& out) {
+  const LightingKey& key = d.key;
+  const bool two = key.two_side;
+  const bool separate = key.separate_specular;
+
+  // get_transformed_normal: eye-space transform, then normalise or rescale.
+  Vec3f n = v.normal;
+  if (key.eye_space) {
+    n = {dot(n, d.normal_rows[0]), dot(n, d.normal_rows[1]), dot(n, d.normal_rows[2])};
+  }
+  if (key.normalize) {
+    n = mesa::normalize_program(n);
+  } else if (key.eye_space == key.rescale_normal) {
+    // Rescale in eye space, or (object space, no rescale) the identity factor Mesa still applies.
+    n = n * d.normal_scale;
+  }
+
+  // get_eye_position: V = modelview * P, all four components (Mesa never divides by w).
+  Vec4f V{};
+  if (key.needs_eye_position()) V = transform_point(d.eye_from_object, v.position);
+  Vec3f eye_hat{};
+  if (key.local_viewer) eye_hat = mesa::normalize_program(V.xyz());
+
+  Material mat[2] = {material_at(d, pvm, v, kFront), material_at(d, pvm, v, kBack)};
+  const MaterialMask varying = key.per_vertex_material | key.color_material;
+
+  // Initial colours: the scene colour, computed in the program (MAD) when its inputs vary.
+  auto scene = [&](int f) -> Vec4f {
+    if (!(varying & kSceneColorBits(f))) return d.scene_color[f];
+    const Material& m = mat[f];
+    const Vec4f& a = d.model_ambient;
+    return {mesa::mad(a.x, m.ambient.x, m.emission.x), mesa::mad(a.y, m.ambient.y, m.emission.y),
+            mesa::mad(a.z, m.ambient.z, m.emission.z), m.diffuse.w};
+  };
+  Vec4f col0 = scene(kFront), col1{0.0f, 0.0f, 0.0f, 1.0f};
+  Vec4f bfc0 = two ? scene(kBack) : Vec4f{}, bfc1{0.0f, 0.0f, 0.0f, 1.0f};
+  // Output alpha is written once from the scene colour and never again (later writes are .xyz).
+  const float front_alpha = col0.w, back_alpha = bfc0.w;
+
+  const float front_shininess = mat[kFront].shininess, back_shininess = mat[kBack].shininess;
+
+  for (int li = 0; li < key.enabled_lights; ++li) {
+    const DerivedLight<float>& L = d.lights[li];
+    Vec3f vp;
+    float dist_sq = 0.0f, dist_rsq = 0.0f;
+    if (L.key.directional) {
+      vp = L.direction;
+    } else {
+      // SUB VPpli, Ppli, V; DP3 dist, VPpli, VPpli; RSQ dist, dist; MUL VPpli, VPpli, dist
+      const Vec3f diff{L.position.x - V.x, L.position.y - V.y, L.position.z - V.z};
+      dist_sq = dot(diff, diff);
+      dist_rsq = mesa::rsq(dist_sq);
+      vp = diff * dist_rsq;
+    }
+
+    // calculate_light_attenuation
+    bool has_att = false;
+    float att = 1.0f;
+    if (L.key.spot) {
+      // DP3 spot, -VPpli, spotdir; SLT slt, cos_cutoff, spot; ABS; POW spot, exponent; MUL
+      const float spot = dot(-vp, L.spot_direction);
+      const float inside = mesa::slt(L.cos_cutoff, spot);
+      att = inside * mesa::pow(std::fabs(spot), L.spot_exponent);
+      has_att = true;
+    }
+    if (L.key.attenuated && !L.key.directional) {
+      // The program's RCP(RSQ(d^2)) is rewritten to SQRT(d^2) by nir_opt_algebraic, so
+      // d = sqrtf(d^2) and the distance vector is (rsq(d^2) * d, d, d * d) -- its first
+      // component is close to, not exactly, 1. Then DP3 with (c, l, q) and RCP.
+      const float d1 = std::sqrt(dist_sq);
+      const Vec3f dvec{dist_rsq * d1, d1, d1 * d1};
+      const float denom_inv = mesa::rcp(dot(L.attenuation, dvec));
+      att = has_att ? denom_inv * att : denom_inv;
+      has_att = true;
+    }
+
+    Vec3f half{};
+    if (!key.shininess_zero) {
+      if (key.local_viewer) {
+        half = mesa::normalize_program(vp - eye_hat);
+      } else if (L.key.directional) {
+        half = L.half_infinite;
+      } else {
+        half = mesa::normalize_program(vp + Vec3f{0.0f, 0.0f, 1.0f});
+      }
+    }
+
+    // dots = (n.VP, n.h, -back shininess, front shininess); with the shininess-zero key all four
+    // components are n.VP.
+    Vec4f dots;
+    const float ndotvp = dot(n, vp);
+    if (key.shininess_zero) {
+      dots = {ndotvp, ndotvp, ndotvp, ndotvp};
+    } else {
+      dots = {ndotvp, dot(n, half), -back_shininess, front_shininess};
+    }
+
+    // Products: precomputed unless the material property varies per vertex, in which case the
+    // program multiplies the light colour by the vertex's material (same float product).
+    auto prod = [&](int f, MaterialProperty p, const Vec4f& light, const Vec4f& mvalue,
+                    const Vec4f& pre) -> Vec4f {
+      if (!(varying & material_bit(p, f))) return pre;
+      return {light.x * mvalue.x, light.y * mvalue.y, light.z * mvalue.z, light.w * mvalue.w};
+    };
+    light_one_face_float(key, d.variations, dots, has_att, att,
+                         prod(kFront, MaterialProperty::Ambient, L.ambient, mat[kFront].ambient, L.ambient_product[kFront]),
+                         prod(kFront, MaterialProperty::Diffuse, L.diffuse, mat[kFront].diffuse, L.diffuse_product[kFront]),
+                         prod(kFront, MaterialProperty::Specular, L.specular, mat[kFront].specular, L.specular_product[kFront]),
+                         col0, col1, separate);
+    if (two) {
+      // The back face negates the dot products; dots.w becomes the back shininess.
+      const Vec4f bdots{-dots.x, -dots.y, -dots.w, -dots.z};
+      // GL 2.1 2.14.1 (two-sided): the back colour uses the back material. Mesa's program
+      // computes per-vertex back products with an X-only write mask (ffvertex_prog.c
+      // build_lighting, `emit_op2(p, OPCODE_MUL, tmp, 1, ...)`), a known reference defect; the
+      // engine follows the spec and multiplies all components.
+      light_one_face_float(key, d.variations, bdots, has_att, att,
+                           prod(kBack, MaterialProperty::Ambient, L.ambient, mat[kBack].ambient, L.ambient_product[kBack]),
+                           prod(kBack, MaterialProperty::Diffuse, L.diffuse, mat[kBack].diffuse, L.diffuse_product[kBack]),
+                           prod(kBack, MaterialProperty::Specular, L.specular, mat[kBack].specular, L.specular_product[kBack]),
+                           bfc0, bfc1, separate);
+    }
+  }
+
+  col0.w = front_alpha;
+  bfc0.w = back_alpha;
+  col1.w = 1.0f;
+  bfc1.w = 1.0f;
+  out.primary[kFront] = col0;
+  out.secondary[kFront] = separate ? col1 : Vec4f{0.0f, 0.0f, 0.0f, 1.0f};
+  out.primary[kBack] = two ? bfc0 : col0;
+  out.secondary[kBack] = two ? (separate ? bfc1 : Vec4f{0.0f, 0.0f, 0.0f, 1.0f}) : out.secondary[kFront];
+}
+
+// ------------------------------------------------------------------------------------------
+// Spec mode: GL 2.1 section 2.14.1 as written, in double precision.
+
+Vec3d unit(const Vec3d& v) {
+  const double len = length(v);
+  return v * (1.0 / len);
+}
+
+void light_vertex_spec(const DerivedLighting<double>& d, std::span<const MaterialPair> pvm,
+                       const LightingInput<double>& v, LitColor<double>& out) {
+  const LightingKey& key = d.key;
+  // 2.11.3: n_eye = n M^-1 over the upper-left 3x3; then rescale by f, then normalise.
+  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]),
+          dot(v.normal, d.normal_rows[2])};
+  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
+  if (key.normalize) n = unit(n);
+
+  // The vertex in eye coordinates, as a homogeneous point.
+  const Vec4d V = transform_point(d.eye_from_object, v.position);
+  const bool v_finite = V.w != 0.0;
+  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
+
+  for (int face = 0; face < (key.two_side ? 2 : 1); ++face) {
+    const Material m = material_at(d, pvm, v, face);
+    const Vec3d nf = face == kFront ? n : -n;  // 2.14.1: back faces light with -n
+    Vec3d primary{double(m.emission.x), double(m.emission.y), double(m.emission.z)};
+    primary = primary + mul(Vec3d{double(m.ambient.x), double(m.ambient.y), double(m.ambient.z)},
+                            d.model_ambient.xyz());
+    Vec3d secondary{0, 0, 0};
+    for (int li = 0; li < key.enabled_lights; ++li) {
+      const DerivedLight<double>& L = d.lights[li];
+      // VP_pli: from V to the light, as a unit vector; its length for attenuation.
+      Vec3d vp;
+      double distance = 0.0;
+      if (L.key.directional) {
+        vp = L.direction;
+      } else if (v_finite) {
+        const Vec3d diff = L.position.xyz() - v3;
+        distance = length(diff);
+        vp = diff * (1.0 / distance);
+      } else {
+        vp = unit(-V.xyz());  // V at infinity: the vector to the light points away from it
+        distance = INFINITY;
+      }
+      double att = 1.0;
+      if (!L.key.directional) {
+        att = 1.0 / (L.attenuation.x + L.attenuation.y * distance +
+                     L.attenuation.z * distance * distance);
+      }
+      double spot = 1.0;
+      if (L.key.spot) {
+        const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
+        spot = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
+      }
+      const double ndotvp = std::max(dot(nf, vp), 0.0);
+      // h = VP_pli + VP_e, VP_e = (0, 0, 1) or the unit vector from V to the eye.
+      const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+      const Vec3d h = unit(vp + ve);
+      const double ndoth = std::max(dot(nf, h), 0.0);
+      // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0.
+      const double fi = ndotvp != 0.0 ? 1.0 : 0.0;
+      const double specular_factor = fi * std::pow(ndoth, double(m.shininess));
+      const double k = att * spot;
+      const Vec3d a = mul(L.ambient.xyz(), Vec3d{double(m.ambient.x), double(m.ambient.y), double(m.ambient.z)});
+      const Vec3d dd = mul(L.diffuse.xyz(), Vec3d{double(m.diffuse.x), double(m.diffuse.y), double(m.diffuse.z)});
+      const Vec3d s = mul(L.specular.xyz(), Vec3d{double(m.specular.x), double(m.specular.y), double(m.specular.z)});
+      primary = primary + (a + dd * ndotvp) * k;
+      const Vec3d spec_term = s * (k * specular_factor);
+      if (key.separate_specular) {
+        secondary = secondary + spec_term;
+      } else {
+        primary = primary + spec_term;
+      }
+    }
+    out.primary[face] = {primary.x, primary.y, primary.z, double(m.diffuse.w)};
+    out.secondary[face] = {secondary.x, secondary.y, secondary.z, 1.0};
+  }
+  if (!key.two_side) {
+    out.primary[kBack] = out.primary[kFront];
+    out.secondary[kBack] = out.secondary[kFront];
+  }
+}
+
+}  // namespace
+
+template <Arithmetic A>
+void light_vertices(const DerivedLighting<Scalar<A>>& derived,
+                    std::span<const LightingInput<Scalar<A>>> vertices,
+                    std::span<const MaterialPair> per_vertex_materials,
+                    std::span<LitColor<Scalar<A>>> out) {
+  using T = Scalar<A>;
+  if (!derived.key.lighting) {
+    // 2.14: with lighting disabled the colour is the current colour (for both faces).
+    for (std::size_t i = 0; i < vertices.size(); ++i) {
+      const Vec4<T> c = cast4<T>(vertices[i].color);
+      out[i].primary[kFront] = out[i].primary[kBack] = c;
+      out[i].secondary[kFront] = out[i].secondary[kBack] = Vec4<T>{0, 0, 0, 1};
+    }
+    return;
+  }
+  // The float mode runs under the reference's flush-to-zero / denormals-are-zero setting.
+  const DenormalsAreZero fp_env(A == Arithmetic::Float);
+  for (std::size_t i = 0; i < vertices.size(); ++i) {
+    if constexpr (A == Arithmetic::Float) {
+      light_vertex_float(derived, per_vertex_materials, vertices[i], out[i]);
+    } else {
+      light_vertex_spec(derived, per_vertex_materials, vertices[i], out[i]);
+    }
+  }
+}
+
+template void light_vertices<Arithmetic::Float>(const DerivedLighting<float>&,
+                                                std::span<const LightingInput<float>>,
+                                                std::span<const MaterialPair>,
+                                                std::span<LitColor<float>>);
+template void light_vertices<Arithmetic::Spec>(const DerivedLighting<double>&,
+                                               std::span<const LightingInput<double>>,
+                                               std::span<const MaterialPair>,
+                                               std::span<LitColor<double>>);
+
+}  // namespace fl::lighting
