@@ -1,0 +1,10 @@
+# fl_raster: the geometry pipeline and rasterizer; public headers under include/fixedlight/raster/.
+file(GLOB raster_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(fl_raster STATIC ${raster_sources})
+target_include_directories(fl_raster PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fl_raster PUBLIC fl_lighting)
+
+file(GLOB raster_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+if(raster_tests)
+  fl_add_tests(raster_tests fl_raster ${raster_tests})
+endif()

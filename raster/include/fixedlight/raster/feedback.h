@@ -1,0 +1,58 @@
+// GL feedback (GL 2.1 section 5.3, GL_3D_COLOR) as the engine produces it: the per-vertex
+// values the conformance diff compares with what OSMesa returns in feedback mode.
+//
+// The tokens, their order and the vertex order inside them follow Mesa's feedback stage
+// (state_tracker/st_cb_feedback.c at the end of the draw pipeline), so that the two streams line
+// up token by token: every triangle is a GL_POLYGON_TOKEN of 3 vertices in the decomposition and
+// clipping order of draw_pipeline.h; culled triangles are omitted; a back face reports its back
+// colour; polygon modes give line and point tokens, the first line of a triangle in GL_LINE mode
+// a GL_LINE_RESET_TOKEN.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fixedlight/raster/draw_pipeline.h"
+
+namespace fl::raster {
+
+enum class FeedbackToken : uint8_t { PassThrough, Point, Line, LineReset, Polygon };
+
+template <class T>
+struct FeedbackVertex {
+  Vec3<T> window{};          // x, y (GL window coordinates: y up), z in [near, far]
+  Vec4<T> color{};           // the face-selected primary colour
+  Vec4<T> secondary{};       // the face-selected secondary colour (feedback itself omits it)
+  int64_t source = -1;       // stream index of the vertex, -1 for a vertex made by clipping
+  bool color_stale = false;  // the reference's colour for this vertex is undefined (see clip)
+};
+
+template <class T>
+struct FeedbackItem {
+  FeedbackToken token = FeedbackToken::PassThrough;
+  uint8_t count = 0;         // vertices used in v
+  float pass_through = 0.0f; // glPassThrough value
+  uint32_t draw_index = 0;   // the draw that made it
+  FeedbackVertex<T> v[3];
+};
+
+// Runs the feedback pipeline over draws in order. The stipple-reset state carries from one
+// draw to the next, as Mesa's feedback stage keeps it.
+template <Arithmetic A>
+class FeedbackEmitter {
+ public:
+  using T = Scalar<A>;
+  explicit FeedbackEmitter(int framebuffer_height) : framebuffer_height_(framebuffer_height) {}
+  void pass_through(float value);
+  void draw(const ProcessedDraw<A>& d);
+  const std::vector<FeedbackItem<T>>& items() const { return items_; }
+  std::vector<FeedbackItem<T>> take() { return std::move(items_); }
+
+ private:
+  void emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v) const;
+  int framebuffer_height_;
+  bool reset_pending_ = false;
+  std::vector<FeedbackItem<T>> items_;
+};
+
+}  // namespace fl::raster

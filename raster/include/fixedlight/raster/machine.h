@@ -1,0 +1,205 @@
+// The GL machine of the engine: the state a GL 1.x context holds for lighting, transformation
+// and primitive assembly, changed by one C++ call per GL call. A value type with no globals:
+// each call validates like GL (returning the error glGetError would report, and changing nothing
+// on error), and every draw returns the processed vertices (clip coordinates and lit colours)
+// with a snapshot of the state the rasterizer or the feedback stage needs.
+//
+// Machine<Arithmetic::Float> follows Mesa's single-precision arithmetic, Machine<Arithmetic::Spec>
+// the spec's in double.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "fixedlight/lighting/derive.h"
+#include "fixedlight/lighting/equation.h"
+#include "fixedlight/lighting/state.h"
+#include "fixedlight/raster/matrix.h"
+
+namespace fl::raster {
+
+// State the stages after vertex processing read.
+struct RasterState {
+  int viewport[4] = {0, 0, 300, 300};  // x, y, width, height
+  double depth_range[2] = {0.0, 1.0};  // near, far, clamped to [0, 1]
+  uint32_t shade_model = 0x1D01;       // GL_SMOOTH
+  uint32_t front_face = 0x0901;        // GL_CCW
+  bool cull = false;
+  uint32_t cull_face = 0x0405;         // GL_BACK
+  uint32_t polygon_mode[2] = {0x1B02, 0x1B02};  // front, back: GL_FILL
+  bool depth_test = false;
+  uint32_t depth_func = 0x0201;        // GL_LESS
+  bool depth_mask = true;
+  float point_size = 1.0f;
+  float line_width = 1.0f;
+  bool dither = true;
+  // From the lighting state: two-sided colour selection and the colour sum.
+  bool two_side = false;
+  bool separate_specular = false;
+  friend bool operator==(const RasterState&, const RasterState&) = default;
+};
+
+// One client array as glVertexPointer/glNormalPointer/glColorPointer set it.
+struct ClientArray {
+  bool enabled = false;
+  int size = 4;
+  uint32_t type = 0x1406;  // GL_FLOAT
+  int stride = 0;          // 0 means tightly packed
+  const std::byte* data = nullptr;
+  std::size_t bytes = 0;   // bytes available from data (bounds are checked on every fetch)
+};
+
+// What glClear asks of the framebuffer.
+struct ClearRequest {
+  bool color = false;
+  bool depth = false;
+  Vec4f color_value{};
+  double depth_value = 1.0;
+};
+
+template <Arithmetic A>
+struct ProcessedDraw {
+  using T = Scalar<A>;
+  uint32_t mode = 0;                              // GL primitive type as drawn
+  std::vector<Vec4<T>> clip;                      // clip coordinates per vertex
+  std::vector<lighting::LitColor<T>> lit;         // unclamped colours per vertex
+  std::vector<uint64_t> stream_index;             // running number of the vertex in the scene
+  RasterState raster;
+  lighting::LightingKey key;
+  uint32_t draw_index = 0;                        // running number of the draw in the scene
+  std::size_t size() const { return clip.size(); }
+};
+
+template <Arithmetic A>
+class Machine {
+ public:
+  using T = Scalar<A>;
+  using Matrix = std::conditional_t<A == Arithmetic::Spec, SpecMatrix, MesaMatrix>;
+
+  Machine(int window_width, int window_height);
+
+  // ---- capabilities and raster state
+  GLError enable(uint32_t cap, bool on);
+  GLError shade_model(uint32_t mode);
+  GLError front_face(uint32_t mode);
+  GLError cull_face(uint32_t mode);
+  GLError polygon_mode(uint32_t face, uint32_t mode);
+  GLError depth_func(uint32_t func);
+  GLError depth_mask(bool on);
+  GLError clear_color(float r, float g, float b, float a);
+  GLError clear_depth(double d);
+  GLError clear(uint32_t mask, ClearRequest* out);
+  GLError viewport(int x, int y, int width, int height);
+  GLError depth_range(double n, double f);
+  GLError point_size(float size);
+  GLError line_width(float width);
+
+  // ---- lighting
+  // glLightf/glLighti, glLightModelf/i, glMaterialf/i take only single-valued pnames (GL 2.1
+  // 2.14.2; Mesa accepts any pname and pads the value with zeros or stack garbage).
+  GLError light_f(uint32_t light, uint32_t pname, float param);
+  GLError light_model_f(uint32_t pname, float param);
+  GLError material_f(uint32_t face, uint32_t pname, float param);
+  GLError light_fv(uint32_t light, uint32_t pname, std::span<const float> params);
+  GLError light_iv(uint32_t light, uint32_t pname, std::span<const int32_t> params);
+  GLError light_model_fv(uint32_t pname, std::span<const float> params);
+  GLError light_model_iv(uint32_t pname, std::span<const int32_t> params);
+  GLError material_fv(uint32_t face, uint32_t pname, std::span<const float> params);
+  GLError material_iv(uint32_t face, uint32_t pname, std::span<const int32_t> params);
+  GLError color_material(uint32_t face, uint32_t mode);
+
+  // ---- matrices (the d variants pass doubles; Mesa converts them to float first)
+  GLError matrix_mode(uint32_t mode);
+  GLError load_identity();
+  GLError load_matrix(const double m[16]);
+  GLError mult_matrix(const double m[16]);
+  GLError push_matrix();
+  GLError pop_matrix();
+  GLError rotate(double angle, double x, double y, double z);
+  GLError translate(double x, double y, double z);
+  GLError scale(double x, double y, double z);
+  GLError frustum(double l, double r, double b, double t, double n, double f);
+  GLError ortho(double l, double r, double b, double t, double n, double f);
+
+  // ---- immediate mode
+  GLError begin(uint32_t mode);
+  GLError end(std::optional<ProcessedDraw<A>>* out);
+  void vertex(T x, T y, T z, T w);
+  void normal(T x, T y, T z);
+  void color(const Vec4f& rgba);
+
+  // ---- client arrays
+  GLError vertex_pointer(int size, uint32_t type, int stride, const std::byte* data, std::size_t bytes);
+  GLError normal_pointer(uint32_t type, int stride, const std::byte* data, std::size_t bytes);
+  GLError color_pointer(int size, uint32_t type, int stride, const std::byte* data, std::size_t bytes);
+  GLError client_state(uint32_t array, bool on);
+  GLError array_element(int i);
+  GLError draw_arrays(uint32_t mode, int first, int count, std::optional<ProcessedDraw<A>>* out);
+  GLError draw_elements(uint32_t mode, int count, uint32_t type, const std::byte* indices,
+                        std::size_t bytes, std::optional<ProcessedDraw<A>>* out);
+
+  // ---- queries
+  const lighting::LightingState& lighting() const { return lighting_; }
+  const RasterState& raster() const { return raster_; }
+  const Matrix& modelview() const { return modelview_.top(); }
+  const Matrix& projection() const { return projection_.top(); }
+  bool inside_begin_end() const { return in_begin_end_; }
+  Vec4f current_color() const { return current_color_; }
+  Vec3<T> current_normal() const { return current_normal_; }
+  Vec4f clear_color_value() const { return clear_color_; }
+  double clear_depth_value() const { return clear_depth_; }
+  uint64_t vertices_submitted() const { return next_stream_index_; }
+
+ private:
+  struct PendingVertex {
+    Vec4<T> position;
+    Vec3<T> normal;
+    Vec4f color;
+    uint32_t material;
+    uint64_t stream_index;
+  };
+
+  MatrixStack<Matrix>& current_stack();
+  Matrix& current_matrix() { return current_stack().top(); }
+  lighting::ModelviewForLighting<T> modelview_for_lighting();
+  Mat4<T> modelview_for_light_calls();
+  // Reads element i of a client array as doubles; false when it lies outside the bound data.
+  static bool read_element(const ClientArray& a, int i, double out[4]);
+  // Fetches array element i into a pending vertex; false when out of the bound data.
+  bool fetch(int i, PendingVertex* v);
+  void process(uint32_t mode, const std::vector<PendingVertex>& verts,
+               const std::vector<lighting::MaterialPair>& materials,
+               lighting::MaterialMask per_vertex_material, std::optional<ProcessedDraw<A>>* out);
+  void track_current_color();
+
+  lighting::LightingState lighting_;
+  RasterState raster_;
+  MatrixStack<Matrix> modelview_{kModelviewStackDepth};
+  MatrixStack<Matrix> projection_{kProjectionStackDepth};
+  uint32_t matrix_mode_ = 0x1700;  // GL_MODELVIEW
+
+  Vec4f clear_color_{0, 0, 0, 0};
+  double clear_depth_ = 1.0;
+
+  Vec4f current_color_{1, 1, 1, 1};
+  Vec3<T> current_normal_{0, 0, 1};
+
+  ClientArray vertex_array_, normal_array_, color_array_;
+
+  bool in_begin_end_ = false;
+  uint32_t begin_mode_ = 0;
+  std::vector<PendingVertex> pending_;
+  std::vector<lighting::MaterialPair> pending_materials_;  // current material per vertex
+  lighting::MaterialMask pending_material_mask_ = 0;       // set by glMaterial in Begin/End
+  uint64_t next_stream_index_ = 0;
+  uint32_t next_draw_index_ = 0;
+};
+
+// GL's primitive types: true for the ten glBegin modes.
+bool is_primitive_mode(uint32_t mode);
+
+}  // namespace fl::raster

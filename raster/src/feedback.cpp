@@ -1,0 +1,133 @@
+// The feedback pipeline: clip -> cull -> two-sided colour -> flat shading (only with polygon
+// modes) -> polygon mode -> tokens, as draw_pipe_validate.c orders Mesa's stages for feedback.
+#include "fixedlight/raster/feedback.h"
+
+#include <GL/gl.h>
+
+#include "fixedlight/lighting/fp_env.h"
+
+namespace fl::raster {
+
+template <Arithmetic A>
+void FeedbackEmitter<A>::pass_through(float value) {
+  FeedbackItem<T> item;
+  item.token = FeedbackToken::PassThrough;
+  item.pass_through = value;
+  items_.push_back(item);
+}
+
+template <Arithmetic A>
+void FeedbackEmitter<A>::emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v) const {
+  FeedbackVertex<T>& out = item.v[item.count++];
+  // st_cb_feedback.c feedback_vertex: y = height - y for the top-down winsys buffer.
+  out.window = {v.window.x, T(framebuffer_height_) - v.window.y, v.window.z};
+  out.color = v.color[0];
+  out.secondary = v.secondary[0];
+  out.source = v.source;
+  out.color_stale = v.color_stale;
+}
+
+template <Arithmetic A>
+void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
+  const DenormalsAreZero fp_env(A == Arithmetic::Float);  // the draw pipeline runs under FTZ/DAZ
+  const RasterState& r = d.raster;
+  std::vector<PostVertex<T>> verts = post_vertices<A>(d, framebuffer_height_, /*clamp_colors=*/false);
+  const auto vp = viewport_transform<A>(r, framebuffer_height_);
+  const bool flat = r.shade_model == GL_FLAT;
+  const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;
+  const bool front_ccw = r.front_face == GL_CCW;
+  // The flat-shading stage only exists in the pipeline with a polygon mode (validate_pipeline).
+  const bool flatshade_stage = unfilled && flat;
+
+  auto point = [&](const PostVertex<T>& v) {
+    FeedbackItem<T> item;
+    item.token = FeedbackToken::Point;
+    item.draw_index = d.draw_index;
+    emit_vertex(item, v);
+    items_.push_back(item);
+  };
+  auto line = [&](const PostVertex<T>& a, const PostVertex<T>& b) {
+    FeedbackItem<T> item;
+    item.token = reset_pending_ ? FeedbackToken::LineReset : FeedbackToken::Line;
+    reset_pending_ = false;
+    item.draw_index = d.draw_index;
+    emit_vertex(item, a);
+    emit_vertex(item, b);
+    items_.push_back(item);
+  };
+
+  for (Primitive prim : decompose(d.mode, static_cast<uint32_t>(verts.size()))) {
+    if (prim.count == 1) {
+      if (verts[prim.v[0]].clipmask == 0) point(verts[prim.v[0]]);
+      continue;
+    }
+    if (prim.count == 2) {
+      if (!clip_line<A>(verts, prim, vp, flat)) continue;
+      PostVertex<T> a = verts[prim.v[0]], b = verts[prim.v[1]];
+      if (flatshade_stage) {  // draw_pipe_flatshade.c: the provoking (last) vertex's colours
+        a.color[0] = b.color[0];
+        a.secondary[0] = b.secondary[0];
+        a.color_stale = b.color_stale;
+      }
+      line(a, b);
+      continue;
+    }
+    for (const Primitive& t : clip_triangle<A>(verts, prim, vp, flat)) {
+      PostVertex<T> v[3] = {verts[t.v[0]], verts[t.v[1]], verts[t.v[2]]};
+      const T det = triangle_det(v[0], v[1], v[2]);
+      if (r.cull) {
+        // det < 0 winds counter-clockwise in GL's window frame; det == 0 counts as back.
+        const bool front = det != T(0) && ((det < T(0)) == front_ccw);
+        const bool culled = r.cull_face == GL_FRONT_AND_BACK ||
+                            (r.cull_face == GL_FRONT && front) || (r.cull_face == GL_BACK && !front);
+        if (culled) continue;
+      }
+      if (r.two_side && det * (front_ccw ? T(-1) : T(1)) < T(0)) {
+        // draw_pipe_twoside.c: back faces take the back colours; zero area stays front.
+        for (auto& x : v) {
+          x.color[0] = x.color[1];
+          x.secondary[0] = x.secondary[1];
+        }
+      }
+      if (flatshade_stage) {
+        for (int k = 0; k < 2; ++k) {
+          v[k].color[0] = v[2].color[0];
+          v[k].secondary[0] = v[2].secondary[0];
+          v[k].color_stale = v[2].color_stale;
+        }
+      }
+      if (!unfilled) {
+        FeedbackItem<T> item;
+        item.token = FeedbackToken::Polygon;
+        item.draw_index = d.draw_index;
+        for (const auto& x : v) emit_vertex(item, x);
+        items_.push_back(item);
+        continue;
+      }
+      // draw_pipe_unfilled.c: the mode of the face the window-space winding says.
+      const bool cw = det >= T(0);
+      const uint32_t mode = (cw == front_ccw) ? r.polygon_mode[1] : r.polygon_mode[0];
+      if (mode == GL_FILL) {
+        FeedbackItem<T> item;
+        item.token = FeedbackToken::Polygon;
+        item.draw_index = d.draw_index;
+        for (const auto& x : v) emit_vertex(item, x);
+        items_.push_back(item);
+      } else if (mode == GL_LINE) {
+        if (t.flags & kResetStipple) reset_pending_ = true;
+        if ((t.flags & kEdge2) && v[2].edgeflag) line(v[2], v[0]);
+        if ((t.flags & kEdge0) && v[0].edgeflag) line(v[0], v[1]);
+        if ((t.flags & kEdge1) && v[1].edgeflag) line(v[1], v[2]);
+      } else {
+        if ((t.flags & kEdge0) && v[0].edgeflag) point(v[0]);
+        if ((t.flags & kEdge1) && v[1].edgeflag) point(v[1]);
+        if ((t.flags & kEdge2) && v[2].edgeflag) point(v[2]);
+      }
+    }
+  }
+}
+
+template class FeedbackEmitter<Arithmetic::Float>;
+template class FeedbackEmitter<Arithmetic::Spec>;
+
+}  // namespace fl::raster

@@ -1,0 +1,659 @@
+// The GL machine: state changes with GL's validation, Begin/End and client arrays, and vertex
+// processing (lighting and clip coordinates) for every draw.
+#include "fixedlight/raster/machine.h"
+
+#include <GL/gl.h>
+
+#include <cmath>
+#include <cstring>
+
+namespace fl::raster {
+
+bool is_primitive_mode(uint32_t mode) { return mode <= GL_POLYGON; }
+
+namespace {
+
+bool is_face(uint32_t f) { return f == GL_FRONT || f == GL_BACK || f == GL_FRONT_AND_BACK; }
+
+template <class T>
+T read_scalar(const std::byte* p) {
+  T v;
+  std::memcpy(&v, p, sizeof(T));
+  return v;
+}
+
+std::size_t type_size(uint32_t type) {
+  switch (type) {
+    case GL_BYTE: case GL_UNSIGNED_BYTE: return 1;
+    case GL_SHORT: case GL_UNSIGNED_SHORT: return 2;
+    case GL_INT: case GL_UNSIGNED_INT: case GL_FLOAT: return 4;
+    case GL_DOUBLE: return 8;
+    default: return 0;
+  }
+}
+
+}  // namespace
+
+template <Arithmetic A>
+Machine<A>::Machine(int window_width, int window_height) {
+  // The default viewport is the window (GL 2.1 2.11.1: set when the context first becomes current).
+  raster_.viewport[2] = window_width;
+  raster_.viewport[3] = window_height;
+}
+
+// ---- capabilities and raster state --------------------------------------------------------
+
+template <Arithmetic A>
+GLError Machine<A>::enable(uint32_t cap, bool on) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (lighting::set_capability(lighting_, cap, on, current_color_)) {
+    raster_.two_side = lighting_.lighting_enabled && lighting_.model.two_side;
+    raster_.separate_specular = lighting_.lighting_enabled && lighting_.model.separate_specular;
+    return GLError::NoError;
+  }
+  switch (cap) {
+    case GL_CULL_FACE: raster_.cull = on; return GLError::NoError;
+    case GL_DEPTH_TEST: raster_.depth_test = on; return GLError::NoError;
+    case GL_DITHER: raster_.dither = on; return GLError::NoError;
+    default: return GLError::InvalidEnum;
+  }
+}
+
+template <Arithmetic A>
+GLError Machine<A>::shade_model(uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (mode != GL_FLAT && mode != GL_SMOOTH) return GLError::InvalidEnum;
+  raster_.shade_model = mode;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::front_face(uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (mode != GL_CW && mode != GL_CCW) return GLError::InvalidEnum;
+  raster_.front_face = mode;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::cull_face(uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!is_face(mode)) return GLError::InvalidEnum;
+  raster_.cull_face = mode;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::polygon_mode(uint32_t face, uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (mode != GL_POINT && mode != GL_LINE && mode != GL_FILL) return GLError::InvalidEnum;
+  if (!is_face(face)) return GLError::InvalidEnum;
+  if (face != GL_BACK) raster_.polygon_mode[0] = mode;
+  if (face != GL_FRONT) raster_.polygon_mode[1] = mode;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::depth_func(uint32_t func) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (func < GL_NEVER || func > GL_ALWAYS) return GLError::InvalidEnum;
+  raster_.depth_func = func;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::depth_mask(bool on) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  raster_.depth_mask = on;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::clear_color(float r, float g, float b, float a) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  // GL 2.1 4.2.3: ClearColor values are clamped to [0, 1].
+  auto cl = [](float v) { return v < 0.0f ? 0.0f : (v > 1.0f ? 1.0f : v); };
+  clear_color_ = {cl(r), cl(g), cl(b), cl(a)};
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::clear_depth(double d) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  clear_depth_ = d < 0.0 ? 0.0 : (d > 1.0 ? 1.0 : d);
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::clear(uint32_t mask, ClearRequest* out) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  constexpr uint32_t kLegal =
+      GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT | GL_ACCUM_BUFFER_BIT;
+  if (mask & ~kLegal) return GLError::InvalidValue;
+  out->color = (mask & GL_COLOR_BUFFER_BIT) != 0;
+  out->depth = (mask & GL_DEPTH_BUFFER_BIT) != 0;
+  out->color_value = clear_color_;
+  out->depth_value = clear_depth_;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::viewport(int x, int y, int width, int height) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (width < 0 || height < 0) return GLError::InvalidValue;
+  constexpr int kMaxViewport = 16384;  // Mesa's MAX_VIEWPORT_WIDTH/HEIGHT: sizes are clamped
+  raster_.viewport[0] = x;
+  raster_.viewport[1] = y;
+  raster_.viewport[2] = width < kMaxViewport ? width : kMaxViewport;
+  raster_.viewport[3] = height < kMaxViewport ? height : kMaxViewport;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::depth_range(double n, double f) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  auto cl = [](double v) { return v < 0.0 ? 0.0 : (v > 1.0 ? 1.0 : v); };
+  raster_.depth_range[0] = cl(n);
+  raster_.depth_range[1] = cl(f);
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::point_size(float size) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!(size > 0.0f)) return GLError::InvalidValue;
+  raster_.point_size = size;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::line_width(float width) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!(width > 0.0f)) return GLError::InvalidValue;
+  raster_.line_width = width;
+  return GLError::NoError;
+}
+
+// ---- lighting ------------------------------------------------------------------------------
+
+template <Arithmetic A>
+Mat4<Scalar<A>> Machine<A>::modelview_for_light_calls() {
+  if constexpr (A == Arithmetic::Float) {
+    return modelview_.top().m();
+  } else {
+    return modelview_.top().m();
+  }
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_f(uint32_t light, uint32_t pname, float param) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (light < GL_LIGHT0 || light >= GL_LIGHT0 + lighting::kMaxLights) return GLError::InvalidEnum;
+  if (lighting::light_param_count(pname) != 1) return GLError::InvalidEnum;
+  const float v[4] = {param, 0.0f, 0.0f, 0.0f};
+  return light_fv(light, pname, v);
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_model_f(uint32_t pname, float param) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (lighting::light_model_param_count(pname) != 1) return GLError::InvalidEnum;
+  const float v[4] = {param, 0.0f, 0.0f, 0.0f};
+  return light_model_fv(pname, v);
+}
+
+template <Arithmetic A>
+GLError Machine<A>::material_f(uint32_t face, uint32_t pname, float param) {
+  if (face != GL_FRONT && face != GL_BACK && face != GL_FRONT_AND_BACK) return GLError::InvalidEnum;
+  if (pname != GL_SHININESS) return GLError::InvalidEnum;
+  const float v[4] = {param, 0.0f, 0.0f, 0.0f};
+  return material_fv(face, pname, v);
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_fv(uint32_t light, uint32_t pname, std::span<const float> params) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if constexpr (A == Arithmetic::Float) {
+    // Mesa analyses a dirty modelview before transforming a spot direction (light.c
+    // _mesa_Lightfv); the analysis changes how later matrix calls combine flags.
+    const bool valid_light = light >= GL_LIGHT0 && light < GL_LIGHT0 + lighting::kMaxLights;
+    if (valid_light && pname == GL_SPOT_DIRECTION && modelview_.top().dirty()) modelview_.top().analyse();
+  }
+  const GLError e = lighting::light_fv<T>(lighting_, light, pname, params, modelview_for_light_calls());
+  return e;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_iv(uint32_t light, uint32_t pname, std::span<const int32_t> params) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if constexpr (A == Arithmetic::Float) {
+    const bool valid_light = light >= GL_LIGHT0 && light < GL_LIGHT0 + lighting::kMaxLights;
+    if (valid_light && pname == GL_SPOT_DIRECTION && modelview_.top().dirty()) modelview_.top().analyse();
+  }
+  return lighting::light_iv<T>(lighting_, light, pname, params, modelview_for_light_calls());
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_model_fv(uint32_t pname, std::span<const float> params) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  const GLError e = lighting::light_model_fv(lighting_, pname, params);
+  raster_.two_side = lighting_.lighting_enabled && lighting_.model.two_side;
+  raster_.separate_specular = lighting_.lighting_enabled && lighting_.model.separate_specular;
+  return e;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_model_iv(uint32_t pname, std::span<const int32_t> params) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  const GLError e = lighting::light_model_iv<T>(lighting_, pname, params);
+  raster_.two_side = lighting_.lighting_enabled && lighting_.model.two_side;
+  raster_.separate_specular = lighting_.lighting_enabled && lighting_.model.separate_specular;
+  return e;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::material_fv(uint32_t face, uint32_t pname, std::span<const float> params) {
+  lighting::MaterialUpdate u;
+  const GLError e = lighting::material_fv(lighting_, face, pname, params, &u);
+  if (e != GLError::NoError) return e;
+  if (in_begin_end_) {
+    // Inside Begin/End a material is a per-vertex attribute (GL 2.1 2.14.2; Mesa's vbo
+    // makes it one): later vertices of this primitive get the new value.
+    lighting::MaterialPair m = pending_materials_.back();
+    lighting::apply_material(m, u);
+    pending_materials_.push_back(m);
+    pending_material_mask_ |= u.mask;
+  } else {
+    lighting::apply_material(lighting_.material, u);
+  }
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::material_iv(uint32_t face, uint32_t pname, std::span<const int32_t> params) {
+  float f[4] = {0, 0, 0, 0};
+  const int n = lighting::material_param_count(pname);
+  if (static_cast<int>(params.size()) < n) return GLError::InvalidValue;
+  lighting::MaterialUpdate probe;
+  // Convert as glMaterialiv does, then take the float path (Mesa: TAG(Materialiv)).
+  GLError e = lighting::material_iv<T>(lighting_, face, pname, params, &probe);
+  if (e != GLError::NoError) return e;
+  f[0] = probe.value.x;
+  f[1] = probe.value.y;
+  f[2] = probe.value.z;
+  f[3] = probe.value.w;
+  return material_fv(face, pname, std::span<const float>(f, 4));
+}
+
+template <Arithmetic A>
+GLError Machine<A>::color_material(uint32_t face, uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  return lighting::color_material(lighting_, face, mode, current_color_);
+}
+
+// ---- matrices ------------------------------------------------------------------------------
+
+template <Arithmetic A>
+MatrixStack<typename Machine<A>::Matrix>& Machine<A>::current_stack() {
+  return matrix_mode_ == GL_PROJECTION ? projection_ : modelview_;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::matrix_mode(uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  // GL_TEXTURE is a real matrix mode that fixedlight does not model; the parser rejects it.
+  if (mode != GL_MODELVIEW && mode != GL_PROJECTION) return GLError::InvalidEnum;
+  matrix_mode_ = mode;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::load_identity() {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  current_matrix().load_identity();
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::load_matrix(const double m[16]) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if constexpr (A == Arithmetic::Float) {
+    float f[16];
+    for (int i = 0; i < 16; ++i) f[i] = static_cast<float>(m[i]);
+    // Mesa skips the load (and keeps the flags) when the values are already there.
+    if (std::memcmp(f, current_matrix().m().m.data(), sizeof f) != 0) current_matrix().load(f);
+  } else {
+    current_matrix().load(m);
+  }
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::mult_matrix(const double m[16]) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if constexpr (A == Arithmetic::Float) {
+    float f[16];
+    for (int i = 0; i < 16; ++i) f[i] = static_cast<float>(m[i]);
+    current_matrix().multiply(f);
+  } else {
+    current_matrix().multiply(m);
+  }
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::push_matrix() {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  return current_stack().push();
+}
+
+template <Arithmetic A>
+GLError Machine<A>::pop_matrix() {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  return current_stack().pop();
+}
+
+template <Arithmetic A>
+GLError Machine<A>::rotate(double angle, double x, double y, double z) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  current_matrix().rotate(T(angle), T(x), T(y), T(z));
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::translate(double x, double y, double z) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  current_matrix().translate(T(x), T(y), T(z));
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::scale(double x, double y, double z) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  current_matrix().scale(T(x), T(y), T(z));
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::frustum(double l, double r, double b, double t, double n, double f) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  // Mesa rounds the arguments to float before it validates them (matrix.c _mesa_Frustum):
+  // glFrustum(..., 1e-50, ...) is rejected there. The spec mode validates the given doubles.
+  const T L = T(l), R = T(r), B = T(b), Tp = T(t), N = T(n), F = T(f);
+  if (N <= 0 || F <= 0 || N == F || L == R || Tp == B) return GLError::InvalidValue;
+  current_matrix().frustum(L, R, B, Tp, N, F);
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::ortho(double l, double r, double b, double t, double n, double f) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  const T L = T(l), R = T(r), B = T(b), Tp = T(t), N = T(n), F = T(f);
+  if (L == R || B == Tp || N == F) return GLError::InvalidValue;
+  current_matrix().ortho(L, R, B, Tp, N, F);
+  return GLError::NoError;
+}
+
+// ---- immediate mode ------------------------------------------------------------------------
+
+template <Arithmetic A>
+GLError Machine<A>::begin(uint32_t mode) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
+  in_begin_end_ = true;
+  begin_mode_ = mode;
+  pending_.clear();
+  pending_materials_.assign(1, lighting_.material);
+  pending_material_mask_ = 0;
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::end(std::optional<ProcessedDraw<A>>* out) {
+  if (!in_begin_end_) return GLError::InvalidOperation;
+  in_begin_end_ = false;
+  process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  // The material and the colour-tracked properties keep their last values after End.
+  lighting_.material = pending_materials_.back();
+  track_current_color();
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+void Machine<A>::vertex(T x, T y, T z, T w) {
+  // Outside Begin/End a vertex is undefined in GL and ignored by Mesa.
+  if (!in_begin_end_) return;
+  pending_.push_back({{x, y, z, w}, current_normal_, current_color_,
+                      static_cast<uint32_t>(pending_materials_.size() - 1), next_stream_index_++});
+}
+
+template <Arithmetic A>
+void Machine<A>::normal(T x, T y, T z) {
+  current_normal_ = {x, y, z};
+}
+
+template <Arithmetic A>
+void Machine<A>::color(const Vec4f& rgba) {
+  current_color_ = rgba;
+  if (!in_begin_end_) track_current_color();
+}
+
+template <Arithmetic A>
+void Machine<A>::track_current_color() {
+  lighting::track_color(lighting_.material, lighting_.color_material, current_color_);
+}
+
+// ---- client arrays -------------------------------------------------------------------------
+
+template <Arithmetic A>
+GLError Machine<A>::vertex_pointer(int size, uint32_t type, int stride, const std::byte* data,
+                                   std::size_t bytes) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (size < 2 || size > 4) return GLError::InvalidValue;
+  if (type != GL_SHORT && type != GL_INT && type != GL_FLOAT && type != GL_DOUBLE)
+    return GLError::InvalidEnum;
+  if (stride < 0) return GLError::InvalidValue;
+  vertex_array_ = {vertex_array_.enabled, size, type, stride, data, bytes};
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::normal_pointer(uint32_t type, int stride, const std::byte* data, std::size_t bytes) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (type != GL_BYTE && type != GL_SHORT && type != GL_INT && type != GL_FLOAT && type != GL_DOUBLE)
+    return GLError::InvalidEnum;
+  if (stride < 0) return GLError::InvalidValue;
+  normal_array_ = {normal_array_.enabled, 3, type, stride, data, bytes};
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::color_pointer(int size, uint32_t type, int stride, const std::byte* data,
+                                  std::size_t bytes) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (size < 3 || size > 4) return GLError::InvalidValue;
+  if (type_size(type) == 0) return GLError::InvalidEnum;
+  if (stride < 0) return GLError::InvalidValue;
+  color_array_ = {color_array_.enabled, size, type, stride, data, bytes};
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::client_state(uint32_t array, bool on) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  switch (array) {
+    case GL_VERTEX_ARRAY: vertex_array_.enabled = on; return GLError::NoError;
+    case GL_NORMAL_ARRAY: normal_array_.enabled = on; return GLError::NoError;
+    case GL_COLOR_ARRAY: color_array_.enabled = on; return GLError::NoError;
+    default: return GLError::InvalidEnum;
+  }
+}
+
+template <Arithmetic A>
+bool Machine<A>::read_element(const ClientArray& a, int i, double out[4]) {
+  // Floats as given; doubles rounded to float by Mesa's vertex fetch; unsigned bytes normalised
+  // as gallium's fetch does (u_math.h ubyte_to_float: ub * (1/255), not ub/255).
+  const std::size_t comp = type_size(a.type);
+  const std::size_t stride = a.stride ? static_cast<std::size_t>(a.stride) : comp * a.size;
+  if (i < 0 || a.data == nullptr) return false;
+  const std::size_t offset = static_cast<std::size_t>(i) * stride;
+  if (offset + comp * a.size > a.bytes) return false;
+  const std::byte* p = a.data + offset;
+  for (int c = 0; c < a.size; ++c, p += comp) {
+    switch (a.type) {
+      case GL_FLOAT: out[c] = read_scalar<float>(p); break;
+      case GL_DOUBLE:
+        out[c] = (A == Arithmetic::Float) ? double(float(read_scalar<double>(p))) : read_scalar<double>(p);
+        break;
+      case GL_UNSIGNED_BYTE:
+        out[c] = (A == Arithmetic::Float) ? double(float(read_scalar<uint8_t>(p)) * (1.0f / 255.0f))
+                                          : read_scalar<uint8_t>(p) / 255.0;
+        break;
+      case GL_SHORT: out[c] = read_scalar<int16_t>(p); break;
+      case GL_INT: out[c] = read_scalar<int32_t>(p); break;
+      default: return false;  // the parser accepts no other array types
+    }
+  }
+  return true;
+}
+
+template <Arithmetic A>
+bool Machine<A>::fetch(int i, PendingVertex* v) {
+  double pos[4] = {0, 0, 0, 1};
+  if (!read_element(vertex_array_, i, pos)) return false;
+  v->position = {T(pos[0]), T(pos[1]), T(pos[2]), T(pos[3])};
+  v->normal = current_normal_;
+  if (normal_array_.enabled) {
+    double n[4];
+    if (!read_element(normal_array_, i, n)) return false;
+    v->normal = {T(n[0]), T(n[1]), T(n[2])};
+  }
+  v->color = current_color_;
+  if (color_array_.enabled) {
+    double c[4] = {0, 0, 0, 1};
+    if (!read_element(color_array_, i, c)) return false;
+    v->color = {float(c[0]), float(c[1]), float(c[2]), float(c[3])};
+  }
+  return true;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::array_element(int i) {
+  // glArrayElement acts as the glNormal/glColor/glVertex calls with the arrays' values
+  // (GL 2.1 2.8), so it updates the current normal and colour; the vertex call comes last.
+  double n[4], c[4] = {0, 0, 0, 1}, p[4] = {0, 0, 0, 1};
+  if (normal_array_.enabled && read_element(normal_array_, i, n)) normal(T(n[0]), T(n[1]), T(n[2]));
+  if (color_array_.enabled && read_element(color_array_, i, c))
+    color({float(c[0]), float(c[1]), float(c[2]), float(c[3])});
+  if (vertex_array_.enabled && read_element(vertex_array_, i, p)) vertex(T(p[0]), T(p[1]), T(p[2]), T(p[3]));
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
+                                std::optional<ProcessedDraw<A>>* out) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
+  if (count < 0 || first < 0) return GLError::InvalidValue;
+  if (!vertex_array_.enabled) return GLError::NoError;
+  std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    if (!fetch(first + k, &verts[k])) return GLError::NoError;
+    verts[k].material = 0;
+    verts[k].stream_index = next_stream_index_++;
+  }
+  process(mode, verts, {lighting_.material}, 0, out);
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
+GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const std::byte* indices,
+                                  std::size_t bytes, std::optional<ProcessedDraw<A>>* out) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
+  if (count < 0) return GLError::InvalidValue;
+  if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT)
+    return GLError::InvalidEnum;
+  if (!vertex_array_.enabled) return GLError::NoError;
+  const std::size_t isz = type_size(type);
+  if (static_cast<std::size_t>(count) * isz > bytes) return GLError::NoError;
+  std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
+  for (int k = 0; k < count; ++k) {
+    const std::byte* p = indices + k * isz;
+    const uint32_t idx = type == GL_UNSIGNED_BYTE    ? read_scalar<uint8_t>(p)
+                         : type == GL_UNSIGNED_SHORT ? read_scalar<uint16_t>(p)
+                                                     : read_scalar<uint32_t>(p);
+    if (!fetch(static_cast<int>(idx), &verts[k])) return GLError::NoError;
+    verts[k].material = 0;
+    verts[k].stream_index = next_stream_index_++;
+  }
+  process(mode, verts, {lighting_.material}, 0, out);
+  return GLError::NoError;
+}
+
+// ---- vertex processing ---------------------------------------------------------------------
+
+template <Arithmetic A>
+lighting::ModelviewForLighting<Scalar<A>> Machine<A>::modelview_for_lighting() {
+  lighting::ModelviewForLighting<T> mv;
+  if constexpr (A == Arithmetic::Float) {
+    // State validation at a draw analyses the modelview (matrix.c _mesa_update_modelview_project).
+    modelview_.top().analyse();
+    mv.eye_from_object = modelview_.top().m();
+    mv.object_from_eye = modelview_.top().inverse();
+    mv.length_preserving = modelview_.top().length_preserving();
+  } else {
+    mv.eye_from_object = modelview_.top().m();
+    Mat4d inv;
+    if (!invert(mv.eye_from_object, &inv)) inv = Mat4d::identity();
+    mv.object_from_eye = inv;
+    mv.length_preserving = false;  // unused by the spec mode
+  }
+  return mv;
+}
+
+template <Arithmetic A>
+void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
+                         const std::vector<lighting::MaterialPair>& materials,
+                         lighting::MaterialMask per_vertex_material,
+                         std::optional<ProcessedDraw<A>>* out) {
+  ProcessedDraw<A> d;
+  d.mode = mode;
+  d.raster = raster_;
+  d.draw_index = next_draw_index_++;
+  const auto mv = modelview_for_lighting();
+  lighting::BatchTraits traits;
+  traits.per_vertex_material = per_vertex_material;
+  const auto derived = lighting::derive<A>(lighting_, mv, traits);
+  d.key = derived.key;
+
+  const std::size_t n = verts.size();
+  std::vector<lighting::LightingInput<T>> in(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    in[i].position = verts[i].position;
+    in[i].normal = verts[i].normal;
+    in[i].color = verts[i].color;
+    in[i].material = verts[i].material;
+  }
+  d.lit.resize(n);
+  lighting::light_vertices<A>(derived, in, materials, d.lit);
+
+  d.clip.resize(n);
+  d.stream_index.resize(n);
+  if constexpr (A == Arithmetic::Float) {
+    // The program's hpos: DP4 with the rows of the MVP matrix Mesa builds at validation
+    // (_math_matrix_mul_matrix(projection, modelview), matmul34 when both are affine).
+    const MesaMatrix mvp = MesaMatrix::product(projection_.top(), modelview_.top());
+    for (std::size_t i = 0; i < n; ++i) d.clip[i] = transform_point(mvp.m(), verts[i].position);
+  } else {
+    for (std::size_t i = 0; i < n; ++i)
+      d.clip[i] = transform_point(projection_.top().m(), transform_point(mv.eye_from_object, verts[i].position));
+  }
+  for (std::size_t i = 0; i < n; ++i) d.stream_index[i] = verts[i].stream_index;
+  *out = std::move(d);
+}
+
+template class Machine<Arithmetic::Float>;
+template class Machine<Arithmetic::Spec>;
+
+}  // namespace fl::raster
