@@ -1,0 +1,29 @@
+# fl_conformance: the OSMesa reference backend, the engine backend, the diffs, tolerances and
+# reports. Public headers under include/fixedlight/conformance/.
+file(GLOB conformance_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(fl_conformance STATIC ${conformance_sources})
+target_include_directories(fl_conformance PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(fl_conformance PUBLIC fl_lighting fl_raster fl_scenes PRIVATE PkgConfig::OSMESA
+                      nlohmann_json::nlohmann_json fmt::fmt)
+# The reference always runs in a child process: this executable, found by absolute path.
+target_compile_definitions(fl_conformance PRIVATE
+  FL_REFERENCE_EXE="$<TARGET_FILE:fl-reference>")
+
+add_executable(fl-reference reference_main.cpp)
+target_link_libraries(fl-reference PRIVATE fl_conformance)
+
+file(GLOB conformance_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+if(conformance_tests)
+  fl_add_tests(conformance_tests fl_conformance ${conformance_tests})
+  add_dependencies(conformance_tests fl-reference)
+  target_compile_definitions(conformance_tests PRIVATE
+    FL_CORPUS_DIR="${CMAKE_SOURCE_DIR}/scenes/corpus"
+    FL_TEST_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/scenes")
+endif()
+
+# The known reference defects, compiled in from their one data file.
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/known_defects.json FL_KNOWN_DEFECTS_JSON)
+configure_file(known_defects_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/known_defects_data.cpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/known_defects.json)
+target_sources(fl_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/known_defects_data.cpp)
+target_link_libraries(fl_conformance PRIVATE PNG::PNG OpenEXR::OpenEXR)

@@ -1,0 +1,48 @@
+// Comparing one scene: both backends, the vertex diff in both arithmetic modes, the GL error
+// diff, and the verdict under the tolerance policy and the list of known reference defects.
+#pragma once
+
+#include <filesystem>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "fixedlight/conformance/known_defects.h"
+#include "fixedlight/conformance/reference.h"
+#include "fixedlight/conformance/vertex_diff.h"
+
+namespace fl::conformance {
+
+struct CompareOptions {
+  Driver driver = Driver::Llvmpipe;
+  double time_limit_seconds = 120.0;
+};
+
+enum class Verdict { Pass, Fail, KnownDefect, Error };
+std::string_view verdict_name(Verdict v);
+
+struct SceneComparison {
+  std::string scene;                // the path as given
+  std::string scene_name;           // file name
+  int width = 0, height = 0;
+  std::size_t calls = 0, frames = 0;
+  Driver driver = Driver::Llvmpipe;
+  ReferenceRun::Status reference_status = ReferenceRun::Status::Failed;
+  std::string renderer, version;
+  double reference_seconds = 0.0, engine_seconds = 0.0;
+  VertexDiff float_diff, spec_diff;
+  std::size_t calls_with_errors = 0;         // in the reference
+  std::vector<ErrorMismatch> error_mismatches;
+  const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
+  Verdict verdict = Verdict::Error;
+  std::string reason;                        // one line: why this verdict
+};
+
+SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options);
+
+void print_comparison(std::ostream& os, const SceneComparison& c);
+nlohmann::json comparison_json(const SceneComparison& c);
+
+}  // namespace fl::conformance

@@ -1,0 +1,58 @@
+// The engine as a replay backend: every scene call goes to a raster::Machine, every draw to the
+// feedback emitter (and, with a rasterizer, to the framebuffer).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "fixedlight/conformance/replay.h"
+#include "fixedlight/raster/feedback.h"
+#include "fixedlight/raster/machine.h"
+
+namespace fl::conformance {
+
+template <Arithmetic A>
+struct EngineRun {
+  using T = Scalar<A>;
+  ReplayLog log;
+  std::vector<raster::FeedbackItem<T>> feedback;
+  std::vector<raster::ProcessedDraw<A>> draws;  // kept when asked (term attribution, reports)
+  raster::Machine<A> final_state{1, 1};
+};
+
+struct EngineOptions {
+  bool keep_draws = false;
+};
+
+template <Arithmetic A>
+EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options = {});
+
+template <Arithmetic A>
+class EngineBackend : public Backend {
+ public:
+  using T = Scalar<A>;
+  EngineBackend(const scenes::Scene& scene, bool keep_draws);
+  void call(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays) override;
+  GLError take_error(bool inside_begin_end) override;
+  void pass_through(uint32_t marker) override { feedback_.pass_through(float(marker)); }
+  void texcoord_array(const float*, bool) override {}  // texturing is not modelled
+  void end_frame(int) override {}
+
+  raster::Machine<A>& machine() { return machine_; }
+  raster::FeedbackEmitter<A>& feedback() { return feedback_; }
+  std::vector<raster::ProcessedDraw<A>>& draws() { return draws_; }
+
+ private:
+  void record(GLError e) {
+    if (error_ == GLError::NoError) error_ = e;  // GL keeps the first error until glGetError
+  }
+  void drawn(std::optional<raster::ProcessedDraw<A>>& d);
+
+  raster::Machine<A> machine_;
+  raster::FeedbackEmitter<A> feedback_;
+  bool keep_draws_;
+  std::vector<raster::ProcessedDraw<A>> draws_;
+  GLError error_ = GLError::NoError;
+};
+
+}  // namespace fl::conformance

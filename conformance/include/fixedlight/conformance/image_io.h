@@ -1,0 +1,32 @@
+// Writing images: RGBA8 PNG (top row first) and float RGBA (+ depth) OpenEXR. Every file is
+// written whole or not at all: to a temporary file beside it, then renamed.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace fl::conformance {
+
+// An RGBA8 image with row 0 at the BOTTOM (GL's window orientation, OSMesa's buffer layout).
+struct Rgba8Image {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;
+};
+
+// A float RGBA image (row 0 at the bottom) with an optional depth channel.
+struct FloatImage {
+  int width = 0, height = 0;
+  std::vector<float> rgba;
+  std::vector<float> depth;  // width * height, or empty
+};
+
+// Throw std::runtime_error naming the file on failure; nothing is left behind then.
+void write_png(const std::filesystem::path& file, const Rgba8Image& image);
+void write_exr(const std::filesystem::path& file, const FloatImage& image);
+
+// Writes bytes to `file` through a temporary file and a rename.
+void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);
+
+}  // namespace fl::conformance

@@ -1,0 +1,25 @@
+// Known reference defects: the places where OSMesa departs from the GL specification, each with
+// the scenes that show it. They live in one data file, conformance/known_defects.json, compiled
+// into the library.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace fl::conformance {
+
+struct KnownDefect {
+  std::string id;                     // stable name, e.g. "two-sided-back-material-x-only"
+  std::string title;
+  std::vector<std::string> scenes;    // scene file names that show it
+  std::vector<std::string> drivers;   // "llvmpipe", "softpipe"
+  std::string spec;                   // what the GL specification says
+  std::string mesa;                   // what Mesa does, and where
+  std::vector<std::string> mesa_versions;  // versions measured
+};
+
+const std::vector<KnownDefect>& known_defects();
+// The defect a scene (by file name) is listed for under this driver, or nullptr.
+const KnownDefect* known_defect_for(const std::string& scene_file_name, const std::string& driver);
+
+}  // namespace fl::conformance

@@ -1,0 +1,54 @@
+// The OSMesa reference: the same scene replayed in a real OSMesa context, always in a child
+// process (so that a crash or a hang of the reference is reported, not shared), with a time limit.
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "fixedlight/conformance/tolerance.h"
+#include "fixedlight/lighting/gl_error.h"
+#include "fixedlight/raster/feedback.h"
+
+namespace fl::conformance {
+
+// One completed frame of the reference's framebuffer, as OSMesa holds it: row 0 at the bottom.
+struct Frame {
+  int width = 0, height = 0;
+  std::vector<uint8_t> rgba;     // width * height * 4
+  std::vector<uint32_t> depth;   // width * height 24-bit values, empty without a depth buffer
+};
+
+struct ReferenceOptions {
+  Driver driver = Driver::Llvmpipe;
+  double time_limit_seconds = 120.0;
+  bool feedback = true;   // run the feedback pass (vertex diff)
+  bool frames = true;     // run the render pass (pixels and errors)
+};
+
+struct ReferenceRun {
+  enum class Status : uint32_t { Ok, BadInput, Crashed, TimedOut, Failed };
+  Status status = Status::Failed;
+  std::string message;           // what went wrong, for anything but Ok
+  std::string renderer, version; // glGetString(GL_RENDERER) / (GL_VERSION)
+  std::vector<GLError> errors;   // glGetError per scene call
+  std::vector<raster::FeedbackItem<float>> feedback;
+  std::vector<Frame> frames;
+  double seconds = 0.0;          // wall time of the child
+};
+
+// Runs the scene file through OSMesa in a child process (the fl-reference executable).
+ReferenceRun run_reference(const std::filesystem::path& scene_file, const ReferenceOptions& options);
+
+// Parses a GL_3D_COLOR feedback buffer into items (markers, points, lines, polygons).
+std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>& buffer,
+                                                        std::string* error);
+
+// The child's entry point (fl-reference SCENE [--driver softpipe] [--no-feedback] [--no-frames]):
+// writes the result to stdout in the wire format; returns the exit code.
+int reference_child_main(int argc, char** argv);
+
+std::string_view status_name(ReferenceRun::Status s);
+
+}  // namespace fl::conformance

@@ -1,0 +1,53 @@
+// One replay loop for every backend: the scene's calls in order, GLUT shapes expanded into
+// freeglut's exact client-array calls, a glPassThrough marker before every draw (feedback
+// passes line the two streams up by it), glGetError after every call, and frame ends.
+//
+// A backend only executes single GL calls; everything both backends must do identically lives
+// here, so the engine and OSMesa are fed the same stream by construction.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "fixedlight/lighting/gl_error.h"
+#include "fixedlight/scenes/glut_shapes.h"
+#include "fixedlight/scenes/scene.h"
+
+namespace fl::conformance {
+
+class Backend {
+ public:
+  virtual ~Backend() = default;
+  // Executes one GL call; pointer arguments index `arrays`.
+  virtual void call(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays) = 0;
+  // The error the last calls raised since the previous take (glGetError). Between glBegin and
+  // glEnd GL cannot be asked (glGetError is itself an error there), so `inside_begin_end` says
+  // to report nothing yet and keep the first error for the call that ends the block.
+  virtual GLError take_error(bool inside_begin_end) = 0;
+  // A feedback marker before draw number `marker` (glPassThrough in feedback passes).
+  virtual void pass_through(uint32_t marker) = 0;
+  // freeglut's teapot texture-coordinate array (no effect on lighting or rasterization).
+  virtual void texcoord_array(const float* data, bool enable) = 0;
+  // Frame `index` is complete.
+  virtual void end_frame(int index) = 0;
+};
+
+struct ReplayLog {
+  std::vector<GLError> errors;  // one per scene call
+  uint32_t draws = 0;           // markers issued
+};
+
+struct ReplayOptions {
+  bool markers = true;          // issue pass_through before each draw
+};
+
+// Replays the whole scene into the backend.
+ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptions& options = {});
+
+// The ShapeMesh a GLUT call draws (freeglut 3.4 tessellation); `first_teapot_size` carries the
+// size of the first solid/wire teapot of the scene, on which freeglut's teapot normals depend.
+scenes::ShapeMesh shape_for_call(const scenes::Call& c, double* first_solid_teapot,
+                                 double* first_wire_teapot);
+
+}  // namespace fl::conformance

@@ -1,0 +1,65 @@
+// The tolerance policy: every bound a comparison uses, in one place, with its name and reason.
+// Nothing else in the project compares with a literal epsilon.
+#pragma once
+
+#include <span>
+#include <string_view>
+
+namespace fl::conformance {
+
+// Which reference a comparison runs against.
+enum class Driver : uint8_t {
+  Llvmpipe,  // Mesa's default: the vertex program JIT-compiled by LLVM (gallivm)
+  Softpipe,  // GALLIUM_DRIVER=softpipe DRAW_USE_LLVM=0: the program interpreted by tgsi_exec
+};
+std::string_view driver_name(Driver d);
+
+struct Bound {
+  std::string_view name;
+  double value;
+  std::string_view reason;
+};
+
+// ---- vertices: engine `float` mode against the reference ------------------------------------
+
+// Against softpipe + tgsi_exec the float mode evaluates the same float operations in the same
+// order with the same libm calls (powf, sqrtf): the colours must be bit-identical.
+inline constexpr Bound kColorUlpsSoftpipe{
+    "vertex colour, float mode vs softpipe", 0.0,
+    "same IEEE single operations in the same order as tgsi_exec: exact"};
+
+// llvmpipe evaluates pow as exp2(log2(x) * y) with polynomial approximations (gallivm
+// lp_build_pow / lp_build_exp2 / lp_build_log2) and may fuse multiply-adds. The relative error of
+// its pow is about 1e-5 at high exponents; a colour is a sum of such terms, so the bound is
+// relative to the colour plus a floor for colours near zero.
+inline constexpr Bound kColorRelativeLlvmpipe{
+    "vertex colour, float mode vs llvmpipe (relative)", 2e-5,
+    "llvmpipe's pow approximation (exp2/log2 polynomials) and fused multiply-adds"};
+inline constexpr Bound kColorAbsoluteLlvmpipe{
+    "vertex colour, float mode vs llvmpipe (absolute floor)", 2e-6,
+    "a few float ulps at 1.0 for terms that cancel to near zero"};
+
+// Window coordinates come from the same clip coordinates through the viewport transform; the
+// reference flips y (H - y) which may change the last bit. 1/512 pixel is half the
+// rasterizer's 1/256 sub-pixel step: any difference inside it cannot move a sample.
+inline constexpr Bound kWindowXY{
+    "window x and y", 1.0 / 512.0,
+    "half of the 1/256-pixel snapping step: cannot change coverage"};
+// Window z is in [0, 1]; a 24-bit depth buffer resolves 2^-24. Half a depth step.
+inline constexpr Bound kWindowZ{
+    "window z", 1.0 / (2.0 * 16777215.0),
+    "half of one step of the 24-bit depth buffer"};
+
+// ---- vertices: engine `spec` mode (double) against the reference ----------------------------
+
+// The reference computes in float; the spec mode is the exact equation. The difference is the
+// reference's own rounding error, which this bound caps for a pass: a few ulps per operation of
+// a lighting sum of up to 8 lights, plus llvmpipe's pow.
+inline constexpr Bound kSpecColorAbsolute{
+    "vertex colour, spec mode vs reference (absolute)", 2e-5,
+    "the reference's float rounding over a lighting sum (8 lights, pow): ~100 ulps at 1.0"};
+
+// How many ulps apart two floats are (0 for equal values, including +0/-0); NaN counts as huge.
+double ulp_distance(float a, float b);
+
+}  // namespace fl::conformance

@@ -1,0 +1,69 @@
+// The vertex-by-vertex diff: the engine's feedback stream against OSMesa's, token by token.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "fixedlight/conformance/tolerance.h"
+#include "fixedlight/lighting/gl_error.h"
+#include "fixedlight/raster/feedback.h"
+
+namespace fl::conformance {
+
+// Running statistics of one compared quantity.
+struct QuantityStats {
+  double max_abs = 0.0;
+  double sum_abs = 0.0;
+  double max_ulps = 0.0;
+  uint64_t count = 0;
+  void add(double engine, float reference);
+  double mean_abs() const { return count ? sum_abs / double(count) : 0.0; }
+};
+
+// One vertex of the comparison with both values.
+struct VertexPair {
+  std::size_t item = 0;         // index of the feedback item (token)
+  int slot = 0;                 // vertex within the item
+  uint32_t draw = 0;            // draw number (glPassThrough marker)
+  int64_t stream_index = -1;    // running number of the vertex in the scene; -1 if made by clipping
+  raster::FeedbackVertex<double> engine;
+  raster::FeedbackVertex<float> reference;
+  double color_error = 0.0;     // max over channels, absolute
+  double color_ulps = 0.0;
+  double position_error = 0.0;  // max over x, y (pixels)
+};
+
+enum Quantity { kX, kY, kZ, kR, kG, kB, kA, kQuantities };
+std::string_view quantity_name(int q);
+
+struct VertexDiff {
+  Arithmetic mode = Arithmetic::Float;
+  Driver driver = Driver::Llvmpipe;
+  bool structure_ok = true;      // same tokens in the same order
+  std::string structure_message; // the first difference in structure, if any
+  uint64_t vertices = 0;         // vertices compared
+  uint64_t stale_colors = 0;     // vertices whose reference colour is undefined (not compared)
+  QuantityStats stats[kQuantities];
+  VertexPair worst_color, worst_position, worst_depth;
+  uint64_t out_of_tolerance = 0; // vertices outside the tolerance policy
+  std::vector<std::string> violations;  // the first few, readable
+  bool pass() const { return structure_ok && out_of_tolerance == 0; }
+};
+
+// Compares engine feedback (either mode, widened to double) with the reference's.
+template <class T>
+VertexDiff diff_vertices(Arithmetic mode, Driver driver,
+                         const std::vector<raster::FeedbackItem<T>>& engine,
+                         const std::vector<raster::FeedbackItem<float>>& reference);
+
+// Per-call GL errors of both sides: the calls where they differ.
+struct ErrorMismatch {
+  std::size_t call = 0;
+  GLError engine = GLError::NoError;
+  GLError reference = GLError::NoError;
+};
+std::vector<ErrorMismatch> diff_errors(const std::vector<GLError>& engine,
+                                       const std::vector<GLError>& reference);
+
+}  // namespace fl::conformance

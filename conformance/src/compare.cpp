@@ -1,0 +1,203 @@
+// One scene through both backends, diffed.
+#include "fixedlight/conformance/compare.h"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <ostream>
+
+#include "fixedlight/conformance/engine_backend.h"
+#include "fixedlight/scenes/parser.h"
+
+namespace fl::conformance {
+
+std::string_view verdict_name(Verdict v) {
+  switch (v) {
+    case Verdict::Pass: return "pass";
+    case Verdict::Fail: return "fail";
+    case Verdict::KnownDefect: return "known reference defect";
+    case Verdict::Error: return "error";
+  }
+  return "?";
+}
+
+SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options) {
+  SceneComparison c;
+  c.scene = scene_file.string();
+  c.scene_name = scene_file.filename().string();
+  c.driver = options.driver;
+  scenes::Scene scene;
+  try {
+    scene = scenes::load_scene(scene_file);
+  } catch (const scenes::ParseError& e) {
+    c.verdict = Verdict::Error;
+    c.reason = e.what();
+    return c;
+  }
+  c.width = scene.window_width;
+  c.height = scene.window_height;
+  c.calls = scene.calls.size();
+  c.frames = scene.frame_ends.size();
+
+  ReferenceOptions ro;
+  ro.driver = options.driver;
+  ro.time_limit_seconds = options.time_limit_seconds;
+  const ReferenceRun ref = run_reference(scene_file, ro);
+  c.reference_status = ref.status;
+  c.renderer = ref.renderer;
+  c.version = ref.version;
+  c.reference_seconds = ref.seconds;
+  if (ref.status != ReferenceRun::Status::Ok) {
+    c.verdict = Verdict::Error;
+    c.reason = fmt::format("reference {}: {}", status_name(ref.status), ref.message);
+    return c;
+  }
+
+  const auto t0 = std::chrono::steady_clock::now();
+  const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene);
+  const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene);
+  c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  c.float_diff = diff_vertices(Arithmetic::Float, options.driver, fl32.feedback, ref.feedback);
+  c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, fl64.feedback, ref.feedback);
+  c.error_mismatches = diff_errors(fl32.log.errors, ref.errors);
+  for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
+
+  std::vector<std::string> problems;
+  if (!c.float_diff.structure_ok) problems.push_back("feedback structure: " + c.float_diff.structure_message);
+  else if (c.float_diff.out_of_tolerance)
+    problems.push_back(fmt::format("{} vertices outside tolerance (float mode)", c.float_diff.out_of_tolerance));
+  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance)
+    problems.push_back(fmt::format("{} vertices outside tolerance (spec mode)", c.spec_diff.out_of_tolerance));
+  if (!c.error_mismatches.empty()) {
+    const ErrorMismatch& m = c.error_mismatches.front();
+    problems.push_back(fmt::format("{} calls with different GL errors, first {} at {}: engine {}, reference {}",
+                                   c.error_mismatches.size(), scenes::fn_name(scene.calls[m.call].fn),
+                                   scene.calls[m.call].where.str(), gl_error_name(m.engine),
+                                   gl_error_name(m.reference)));
+  }
+  c.defect = known_defect_for(c.scene_name, std::string(driver_name(options.driver)));
+  if (problems.empty()) {
+    c.verdict = Verdict::Pass;
+    c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
+                        : "within tolerance";
+  } else if (c.defect) {
+    c.verdict = Verdict::KnownDefect;
+    c.reason = c.defect->id + ": " + problems.front();
+  } else {
+    c.verdict = Verdict::Fail;
+    c.reason = problems.front();
+    for (std::size_t i = 1; i < problems.size(); ++i) c.reason += "; " + problems[i];
+  }
+  return c;
+}
+
+namespace {
+
+void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
+  if (!d.structure_ok) {
+    os << fmt::format("  {:<6} structure differs: {}\n", label, d.structure_message);
+    return;
+  }
+  os << fmt::format("  {:<6} {:>12} {:>12} {:>10}\n", label, "max abs", "mean abs", "max ulps");
+  for (int q = 0; q < kQuantities; ++q) {
+    const QuantityStats& s = d.stats[q];
+    os << fmt::format("    {:<4} {:>12.4e} {:>12.4e} {:>10.0f}\n", quantity_name(q), s.max_abs, s.mean_abs(),
+                      s.max_ulps);
+  }
+  if (d.vertices) {
+    const VertexPair& w = d.worst_color;
+    os << fmt::format("    worst colour: draw {} token {} vertex {} (stream index {}): engine ({:.9g}, {:.9g}, {:.9g}, {:.9g})"
+                      " reference ({:.9g}, {:.9g}, {:.9g}, {:.9g})\n",
+                      w.draw, w.item, w.slot, w.stream_index, w.engine.color.x, w.engine.color.y, w.engine.color.z,
+                      w.engine.color.w, w.reference.color.x, w.reference.color.y, w.reference.color.z,
+                      w.reference.color.w);
+    const VertexPair& p = d.worst_position;
+    os << fmt::format("    worst position: draw {} token {} vertex {} (stream index {}): engine ({:.9g}, {:.9g}, {:.9g})"
+                      " reference ({:.9g}, {:.9g}, {:.9g})\n",
+                      p.draw, p.item, p.slot, p.stream_index, p.engine.window.x, p.engine.window.y, p.engine.window.z,
+                      p.reference.window.x, p.reference.window.y, p.reference.window.z);
+  }
+  os << fmt::format("    {} vertices outside tolerance\n", d.out_of_tolerance);
+  for (const std::string& v : d.violations) os << "      " << v << "\n";
+}
+
+nlohmann::json stats_json(const VertexDiff& d) {
+  nlohmann::json j;
+  j["structure_ok"] = d.structure_ok;
+  if (!d.structure_ok) j["structure_message"] = d.structure_message;
+  j["vertices"] = d.vertices;
+  j["stale_colors"] = d.stale_colors;
+  j["out_of_tolerance"] = d.out_of_tolerance;
+  for (int q = 0; q < kQuantities; ++q) {
+    const QuantityStats& s = d.stats[q];
+    j["quantities"][std::string(quantity_name(q))] = {
+        {"max_abs", s.max_abs}, {"mean_abs", s.mean_abs()}, {"max_ulps", s.max_ulps}};
+  }
+  auto pair = [](const VertexPair& p) {
+    return nlohmann::json{{"draw", p.draw},
+                          {"token", p.item},
+                          {"vertex", p.slot},
+                          {"stream_index", p.stream_index},
+                          {"engine", {{"window", {p.engine.window.x, p.engine.window.y, p.engine.window.z}},
+                                      {"color", {p.engine.color.x, p.engine.color.y, p.engine.color.z, p.engine.color.w}}}},
+                          {"reference",
+                           {{"window", {p.reference.window.x, p.reference.window.y, p.reference.window.z}},
+                            {"color", {p.reference.color.x, p.reference.color.y, p.reference.color.z, p.reference.color.w}}}}};
+  };
+  if (d.vertices) {
+    j["worst_color"] = pair(d.worst_color);
+    j["worst_position"] = pair(d.worst_position);
+  }
+  j["violations"] = d.violations;
+  return j;
+}
+
+}  // namespace
+
+void print_comparison(std::ostream& os, const SceneComparison& c) {
+  os << fmt::format("scene: {} ({}x{}, {} calls, {} frames)\n", c.scene, c.width, c.height, c.calls, c.frames);
+  if (!c.renderer.empty())
+    os << fmt::format("reference: {} | {} (driver {})\n", c.renderer, c.version, driver_name(c.driver));
+  if (c.verdict == Verdict::Error && c.reference_status != ReferenceRun::Status::Ok && c.renderer.empty()) {
+    os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
+    return;
+  }
+  os << fmt::format("GL errors: {} calls raised one in the reference; {} calls differ\n", c.calls_with_errors,
+                    c.error_mismatches.size());
+  os << fmt::format("vertices: {} compared ({} with an undefined reference colour)\n", c.float_diff.vertices,
+                    c.float_diff.stale_colors);
+  print_diff(os, "float", c.float_diff);
+  print_diff(os, "spec", c.spec_diff);
+  if (c.defect) os << fmt::format("known reference defect listed for this scene: {} ({})\n", c.defect->id, c.defect->title);
+  os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
+}
+
+nlohmann::json comparison_json(const SceneComparison& c) {
+  nlohmann::json j;
+  j["scene"] = c.scene;
+  j["width"] = c.width;
+  j["height"] = c.height;
+  j["calls"] = c.calls;
+  j["frames"] = c.frames;
+  j["driver"] = driver_name(c.driver);
+  j["renderer"] = c.renderer;
+  j["version"] = c.version;
+  j["reference_seconds"] = c.reference_seconds;
+  j["engine_seconds"] = c.engine_seconds;
+  j["verdict"] = verdict_name(c.verdict);
+  j["reason"] = c.reason;
+  j["calls_with_errors"] = c.calls_with_errors;
+  j["error_mismatches"] = nlohmann::json::array();
+  for (const ErrorMismatch& m : c.error_mismatches)
+    j["error_mismatches"].push_back(
+        {{"call", m.call}, {"engine", gl_error_name(m.engine)}, {"reference", gl_error_name(m.reference)}});
+  if (c.verdict != Verdict::Error || !c.renderer.empty()) {
+    j["vertex_diff"]["float"] = stats_json(c.float_diff);
+    j["vertex_diff"]["spec"] = stats_json(c.spec_diff);
+  }
+  if (c.defect) j["known_defect"] = c.defect->id;
+  return j;
+}
+
+}  // namespace fl::conformance

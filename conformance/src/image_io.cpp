@@ -1,0 +1,120 @@
+// PNG through libpng, EXR through OpenEXR, both via a temporary file and a rename.
+#include "fixedlight/conformance/image_io.h"
+
+#include <ImfChannelList.h>
+#include <ImfFrameBuffer.h>
+#include <ImfHeader.h>
+#include <ImfOutputFile.h>
+#include <png.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+#include <system_error>
+
+namespace fl::conformance {
+namespace {
+
+std::filesystem::path temporary_beside(const std::filesystem::path& file) {
+  std::filesystem::path t = file;
+  t += ".tmp" + std::to_string(::getpid());
+  return t;
+}
+
+void commit(const std::filesystem::path& tmp, const std::filesystem::path& file) {
+  std::error_code ec;
+  std::filesystem::rename(tmp, file, ec);
+  if (ec) {
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(file.string() + ": cannot write: " + ec.message());
+  }
+}
+
+struct PngWriter {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  FILE* fp = nullptr;
+  ~PngWriter() {
+    if (png) png_destroy_write_struct(&png, info ? &info : nullptr);
+    if (fp) std::fclose(fp);
+  }
+};
+
+}  // namespace
+
+void write_file_atomically(const std::filesystem::path& file, const std::string& bytes) {
+  const auto tmp = temporary_beside(file);
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
+    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    out.close();
+    if (!out) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(file.string() + ": write failed");
+    }
+  }
+  commit(tmp, file);
+}
+
+void write_png(const std::filesystem::path& file, const Rgba8Image& image) {
+  const auto tmp = temporary_beside(file);
+  {
+    PngWriter w;
+    w.fp = std::fopen(tmp.c_str(), "wb");
+    if (!w.fp) throw std::runtime_error(file.string() + ": cannot open for writing");
+    w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+    w.info = w.png ? png_create_info_struct(w.png) : nullptr;
+    bool failed = !w.png || !w.info;
+    if (!failed && setjmp(png_jmpbuf(w.png))) failed = true;
+    if (!failed) {
+      png_init_io(w.png, w.fp);
+      png_set_IHDR(w.png, w.info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
+                   PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
+      png_write_info(w.png, w.info);
+      // PNG is top row first; the image's row 0 is the bottom.
+      for (int y = image.height - 1; y >= 0; --y)
+        png_write_row(w.png, image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4);
+      png_write_end(w.png, nullptr);
+    }
+    if (failed || std::fflush(w.fp) != 0) {
+      std::error_code ec;
+      std::filesystem::remove(tmp, ec);
+      throw std::runtime_error(file.string() + ": PNG encoding failed");
+    }
+  }
+  commit(tmp, file);
+}
+
+void write_exr(const std::filesystem::path& file, const FloatImage& image) {
+  const auto tmp = temporary_beside(file);
+  try {
+    Imf::Header header(image.width, image.height);
+    for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
+    if (!image.depth.empty()) header.channels().insert("Z", Imf::Channel(Imf::FLOAT));
+    // EXR rows run top to bottom: point the frame buffer at the last row with a negative stride.
+    const std::size_t w = static_cast<std::size_t>(image.width);
+    const std::size_t last = static_cast<std::size_t>(image.height - 1) * w;
+    const std::ptrdiff_t px = 4 * sizeof(float);
+    const std::ptrdiff_t row = -static_cast<std::ptrdiff_t>(w) * px;
+    Imf::FrameBuffer fb;
+    const char* names[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c)
+      fb.insert(names[c], Imf::Slice(Imf::FLOAT, (char*)(image.rgba.data() + last * 4 + c), px, row));
+    if (!image.depth.empty())
+      fb.insert("Z", Imf::Slice(Imf::FLOAT, (char*)(image.depth.data() + last), sizeof(float),
+                                -static_cast<std::ptrdiff_t>(w) * static_cast<std::ptrdiff_t>(sizeof(float))));
+    Imf::OutputFile out(tmp.c_str(), header);
+    out.setFrameBuffer(fb);
+    out.writePixels(image.height);
+  } catch (const std::exception& e) {
+    std::error_code ec;
+    std::filesystem::remove(tmp, ec);
+    throw std::runtime_error(file.string() + ": EXR encoding failed: " + e.what());
+  }
+  commit(tmp, file);
+}
+
+}  // namespace fl::conformance

@@ -1,0 +1,40 @@
+// The known reference defects, parsed once from the compiled-in JSON.
+#include "fixedlight/conformance/known_defects.h"
+
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+
+namespace fl::conformance {
+
+extern const char kKnownDefectsJson[];
+
+const std::vector<KnownDefect>& known_defects() {
+  static const std::vector<KnownDefect> defects = [] {
+    std::vector<KnownDefect> out;
+    for (const auto& j : nlohmann::json::parse(kKnownDefectsJson)) {
+      KnownDefect d;
+      d.id = j.at("id").get<std::string>();
+      d.title = j.at("title").get<std::string>();
+      d.scenes = j.at("scenes").get<std::vector<std::string>>();
+      d.drivers = j.at("drivers").get<std::vector<std::string>>();
+      d.spec = j.at("spec").get<std::string>();
+      d.mesa = j.at("mesa").get<std::string>();
+      d.mesa_versions = j.at("mesa_versions").get<std::vector<std::string>>();
+      out.push_back(std::move(d));
+    }
+    return out;
+  }();
+  return defects;
+}
+
+const KnownDefect* known_defect_for(const std::string& scene, const std::string& driver) {
+  for (const KnownDefect& d : known_defects()) {
+    const bool scene_listed = std::find(d.scenes.begin(), d.scenes.end(), scene) != d.scenes.end();
+    const bool driver_listed = std::find(d.drivers.begin(), d.drivers.end(), driver) != d.drivers.end();
+    if (scene_listed && driver_listed) return &d;
+  }
+  return nullptr;
+}
+
+}  // namespace fl::conformance

@@ -1,0 +1,297 @@
+// The reference child: replays a scene in OSMesa (render pass for frames and errors, feedback
+// pass for per-vertex values) and writes the results to stdout.
+#include <GL/osmesa.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include "fixedlight/conformance/reference.h"
+#include "fixedlight/conformance/replay.h"
+#include "fixedlight/scenes/parser.h"
+#include "wire.h"
+
+namespace fl::conformance {
+namespace {
+
+using scenes::Arg;
+using scenes::ArrayDecl;
+using scenes::Call;
+using scenes::Fn;
+
+using ClampColorFn = void (*)(GLenum, GLenum);
+
+// Scene calls into the current OSMesa context, each to the entry point the scene names.
+class OsmesaBackend : public Backend {
+ public:
+  explicit OsmesaBackend(std::vector<Frame>* frames, int width, int height, const GLubyte* buffer,
+                         OSMesaContext ctx, bool depth)
+      : frames_(frames), width_(width), height_(height), buffer_(buffer), ctx_(ctx), depth_(depth) {}
+
+  void call(const Call& c, const std::vector<ArrayDecl>& arrays) override {
+    const auto n = [&](int i) { return static_cast<GLint>(c.args[i].integer); };
+    const auto u = [&](int i) { return static_cast<GLenum>(c.args[i].integer); };
+    const auto f = [&](int i) { return static_cast<GLfloat>(c.args[i].real); };
+    const auto d = [&](int i) { return static_cast<GLdouble>(c.args[i].real); };
+    const auto ub = [&](int i) { return static_cast<GLubyte>(c.args[i].integer); };
+    const auto p = [&](int i) { return c.args[i].pointer(arrays); };
+    const auto pf = [&](int i) { return static_cast<const GLfloat*>(p(i)); };
+    const auto pd = [&](int i) { return static_cast<const GLdouble*>(p(i)); };
+    const auto pi = [&](int i) { return static_cast<const GLint*>(p(i)); };
+    const auto pub = [&](int i) { return static_cast<const GLubyte*>(p(i)); };
+    switch (c.fn) {
+      case Fn::Materialf: glMaterialf(u(0), u(1), f(2)); break;
+      case Fn::Materiali: glMateriali(u(0), u(1), n(2)); break;
+      case Fn::Materialfv: glMaterialfv(u(0), u(1), pf(2)); break;
+      case Fn::Materialiv: glMaterialiv(u(0), u(1), pi(2)); break;
+      case Fn::Lightf: glLightf(u(0), u(1), f(2)); break;
+      case Fn::Lighti: glLighti(u(0), u(1), n(2)); break;
+      case Fn::Lightfv: glLightfv(u(0), u(1), pf(2)); break;
+      case Fn::Lightiv: glLightiv(u(0), u(1), pi(2)); break;
+      case Fn::LightModelf: glLightModelf(u(0), f(1)); break;
+      case Fn::LightModeli: glLightModeli(u(0), n(1)); break;
+      case Fn::LightModelfv: glLightModelfv(u(0), pf(1)); break;
+      case Fn::LightModeliv: glLightModeliv(u(0), pi(1)); break;
+      case Fn::ColorMaterial: glColorMaterial(u(0), u(1)); break;
+      case Fn::Enable: glEnable(u(0)); break;
+      case Fn::Disable: glDisable(u(0)); break;
+      case Fn::ShadeModel: glShadeModel(u(0)); break;
+      case Fn::FrontFace: glFrontFace(u(0)); break;
+      case Fn::CullFace: glCullFace(u(0)); break;
+      case Fn::PolygonMode: glPolygonMode(u(0), u(1)); break;
+      case Fn::DepthFunc: glDepthFunc(u(0)); break;
+      case Fn::DepthMask: glDepthMask(static_cast<GLboolean>(c.args[0].integer)); break;
+      case Fn::Clear: glClear(static_cast<GLbitfield>(c.args[0].integer)); break;
+      case Fn::ClearColor: glClearColor(f(0), f(1), f(2), f(3)); break;
+      case Fn::ClearDepth: glClearDepth(d(0)); break;
+      case Fn::Viewport: glViewport(n(0), n(1), n(2), n(3)); break;
+      case Fn::DepthRange: glDepthRange(d(0), d(1)); break;
+      case Fn::PointSize: glPointSize(f(0)); break;
+      case Fn::LineWidth: glLineWidth(f(0)); break;
+      case Fn::MatrixMode: glMatrixMode(u(0)); break;
+      case Fn::LoadIdentity: glLoadIdentity(); break;
+      case Fn::LoadMatrixf: glLoadMatrixf(pf(0)); break;
+      case Fn::LoadMatrixd: glLoadMatrixd(pd(0)); break;
+      case Fn::MultMatrixf: glMultMatrixf(pf(0)); break;
+      case Fn::MultMatrixd: glMultMatrixd(pd(0)); break;
+      case Fn::PushMatrix: glPushMatrix(); break;
+      case Fn::PopMatrix: glPopMatrix(); break;
+      case Fn::Rotatef: glRotatef(f(0), f(1), f(2), f(3)); break;
+      case Fn::Rotated: glRotated(d(0), d(1), d(2), d(3)); break;
+      case Fn::Translatef: glTranslatef(f(0), f(1), f(2)); break;
+      case Fn::Translated: glTranslated(d(0), d(1), d(2)); break;
+      case Fn::Scalef: glScalef(f(0), f(1), f(2)); break;
+      case Fn::Scaled: glScaled(d(0), d(1), d(2)); break;
+      case Fn::Frustum: glFrustum(d(0), d(1), d(2), d(3), d(4), d(5)); break;
+      case Fn::Ortho: glOrtho(d(0), d(1), d(2), d(3), d(4), d(5)); break;
+      case Fn::Begin: glBegin(u(0)); break;
+      case Fn::End: glEnd(); break;
+      case Fn::Vertex2f: glVertex2f(f(0), f(1)); break;
+      case Fn::Vertex2d: glVertex2d(d(0), d(1)); break;
+      case Fn::Vertex3f: glVertex3f(f(0), f(1), f(2)); break;
+      case Fn::Vertex3d: glVertex3d(d(0), d(1), d(2)); break;
+      case Fn::Vertex4f: glVertex4f(f(0), f(1), f(2), f(3)); break;
+      case Fn::Vertex4d: glVertex4d(d(0), d(1), d(2), d(3)); break;
+      case Fn::Vertex2fv: glVertex2fv(pf(0)); break;
+      case Fn::Vertex2dv: glVertex2dv(pd(0)); break;
+      case Fn::Vertex3fv: glVertex3fv(pf(0)); break;
+      case Fn::Vertex3dv: glVertex3dv(pd(0)); break;
+      case Fn::Vertex4fv: glVertex4fv(pf(0)); break;
+      case Fn::Vertex4dv: glVertex4dv(pd(0)); break;
+      case Fn::Normal3f: glNormal3f(f(0), f(1), f(2)); break;
+      case Fn::Normal3d: glNormal3d(d(0), d(1), d(2)); break;
+      case Fn::Normal3fv: glNormal3fv(pf(0)); break;
+      case Fn::Normal3dv: glNormal3dv(pd(0)); break;
+      case Fn::Color3f: glColor3f(f(0), f(1), f(2)); break;
+      case Fn::Color3d: glColor3d(d(0), d(1), d(2)); break;
+      case Fn::Color3ub: glColor3ub(ub(0), ub(1), ub(2)); break;
+      case Fn::Color4f: glColor4f(f(0), f(1), f(2), f(3)); break;
+      case Fn::Color4d: glColor4d(d(0), d(1), d(2), d(3)); break;
+      case Fn::Color4ub: glColor4ub(ub(0), ub(1), ub(2), ub(3)); break;
+      case Fn::Color3fv: glColor3fv(pf(0)); break;
+      case Fn::Color3dv: glColor3dv(pd(0)); break;
+      case Fn::Color3ubv: glColor3ubv(pub(0)); break;
+      case Fn::Color4fv: glColor4fv(pf(0)); break;
+      case Fn::Color4dv: glColor4dv(pd(0)); break;
+      case Fn::Color4ubv: glColor4ubv(pub(0)); break;
+      case Fn::VertexPointer: glVertexPointer(n(0), u(1), n(2), p(3)); break;
+      case Fn::NormalPointer: glNormalPointer(u(0), n(1), p(2)); break;
+      case Fn::ColorPointer: glColorPointer(n(0), u(1), n(2), p(3)); break;
+      case Fn::EnableClientState: glEnableClientState(u(0)); break;
+      case Fn::DisableClientState: glDisableClientState(u(0)); break;
+      case Fn::DrawArrays: glDrawArrays(u(0), n(1), n(2)); break;
+      case Fn::DrawElements: glDrawElements(u(0), n(1), u(2), p(3)); break;
+      case Fn::ArrayElement: glArrayElement(n(0)); break;
+      case Fn::Flush: glFlush(); break;
+      case Fn::Finish: glFinish(); break;
+      case Fn::glutSwapBuffers: glFlush(); break;  // GLUT's swap implies a flush
+      default: break;
+    }
+  }
+
+  GLError take_error(bool inside_begin_end) override {
+    if (inside_begin_end) return GLError::NoError;  // glGetError would itself be an error
+    return static_cast<GLError>(glGetError());
+  }
+
+  void pass_through(uint32_t marker) override { glPassThrough(static_cast<GLfloat>(marker)); }
+
+  void texcoord_array(const float* data, bool enable) override {
+    if (enable) {
+      glEnableClientState(GL_TEXTURE_COORD_ARRAY);
+      glTexCoordPointer(2, GL_FLOAT, 0, data);
+    } else {
+      glDisableClientState(GL_TEXTURE_COORD_ARRAY);
+    }
+  }
+
+  void end_frame(int) override {
+    if (!frames_) return;
+    glFinish();
+    Frame fr;
+    fr.width = width_;
+    fr.height = height_;
+    fr.rgba.assign(buffer_, buffer_ + static_cast<std::size_t>(width_) * height_ * 4);
+    if (depth_) {
+      GLint w = 0, h = 0, bytes = 0;
+      void* db = nullptr;
+      if (OSMesaGetDepthBuffer(ctx_, &w, &h, &bytes, &db) && db && bytes == 4) {
+        const auto* d32 = static_cast<const uint32_t*>(db);
+        fr.depth.assign(d32, d32 + static_cast<std::size_t>(w) * h);
+        for (auto& v : fr.depth) v &= 0xFFFFFFu;  // 24 bits in the low bits of each word
+      }
+    }
+    frames_->push_back(std::move(fr));
+  }
+
+ private:
+  std::vector<Frame>* frames_;
+  int width_, height_;
+  const GLubyte* buffer_;
+  OSMesaContext ctx_;
+  bool depth_;
+};
+
+struct Context {
+  OSMesaContext ctx = nullptr;
+  std::vector<GLubyte> buffer;
+  bool ok = false;
+  Context(const scenes::Scene& s) {
+    // As the issue fixes it: an RGBA context, a 24-bit depth buffer only with GLUT_DEPTH, over a
+    // zeroed GL_UNSIGNED_BYTE buffer of the window size.
+    ctx = OSMesaCreateContextExt(OSMESA_RGBA, s.has_depth_buffer() ? 24 : 0, 0, 0, nullptr);
+    if (!ctx) return;
+    buffer.assign(static_cast<std::size_t>(s.window_width) * s.window_height * 4, 0);
+    ok = OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, s.window_width, s.window_height);
+  }
+  ~Context() {
+    if (ctx) OSMesaDestroyContext(ctx);
+  }
+};
+
+int write_result(const wire::Writer& w) {
+  const auto& b = w.bytes();
+  std::size_t done = 0;
+  while (done < b.size()) {
+    const ssize_t k = ::write(STDOUT_FILENO, b.data() + done, b.size() - done);
+    if (k <= 0) return 3;
+    done += static_cast<std::size_t>(k);
+  }
+  return 0;
+}
+
+void put_header(wire::Writer& w, ReferenceRun::Status st, const std::string& message) {
+  w.pod<uint32_t>(0x46524546);  // "FERF"
+  w.pod<uint32_t>(static_cast<uint32_t>(st));
+  w.str(message);
+}
+
+}  // namespace
+
+int reference_child_main(int argc, char** argv) {
+  std::string path;
+  bool want_feedback = true, want_frames = true;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--no-feedback") want_feedback = false;
+    else if (a == "--no-frames") want_frames = false;
+    else path = a;
+  }
+  wire::Writer w;
+  scenes::Scene scene;
+  try {
+    scene = scenes::load_scene(path);
+  } catch (const std::exception& e) {
+    put_header(w, ReferenceRun::Status::BadInput, e.what());
+    return write_result(w);
+  }
+
+  std::string renderer, version;
+  std::vector<uint32_t> errors;
+  std::vector<Frame> frames;
+  std::vector<float> feedback;
+
+  {
+    Context c(scene);
+    if (!c.ok) {
+      put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
+      return write_result(w);
+    }
+    renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+    version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    if (want_frames) {
+      OsmesaBackend b(&frames, scene.window_width, scene.window_height, c.buffer.data(), c.ctx,
+                      scene.has_depth_buffer());
+      ReplayOptions o;
+      o.markers = false;
+      const ReplayLog log = replay(scene, b, o);
+      for (GLError e : log.errors) errors.push_back(static_cast<uint32_t>(e));
+    }
+  }
+
+  if (want_feedback) {
+    // Start at a million floats (about 50k triangles) and grow on overflow.
+    std::size_t size = std::size_t(1) << 20;
+    for (int attempt = 0; attempt < 8; ++attempt, size *= 4) {
+      Context c(scene);
+      if (!c.ok) {
+        put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
+        return write_result(w);
+      }
+      // Unclamped colours: the vertex diff compares what lighting computed, not its clamp.
+      auto clamp = reinterpret_cast<ClampColorFn>(OSMesaGetProcAddress("glClampColor"));
+      if (clamp) clamp(0x891A /* GL_CLAMP_VERTEX_COLOR */, GL_FALSE);
+      std::vector<GLfloat> buf(size);
+      glFeedbackBuffer(static_cast<GLsizei>(buf.size()), GL_3D_COLOR, buf.data());
+      glRenderMode(GL_FEEDBACK);
+      OsmesaBackend b(nullptr, scene.window_width, scene.window_height, c.buffer.data(), c.ctx, false);
+      const ReplayLog log = replay(scene, b);
+      if (!want_frames)
+        for (GLError e : log.errors) errors.push_back(static_cast<uint32_t>(e));
+      const GLint count = glRenderMode(GL_RENDER);
+      if (count >= 0) {
+        feedback.assign(buf.begin(), buf.begin() + count);
+        break;
+      }
+    }
+  }
+
+  put_header(w, ReferenceRun::Status::Ok, "");
+  w.str(renderer);
+  w.str(version);
+  w.vec(errors);
+  w.vec(feedback);
+  w.pod<uint32_t>(static_cast<uint32_t>(frames.size()));
+  for (const Frame& f : frames) {
+    w.pod<int32_t>(f.width);
+    w.pod<int32_t>(f.height);
+    w.vec(f.rgba);
+    w.vec(f.depth);
+  }
+  return write_result(w);
+}
+
+}  // namespace fl::conformance

@@ -1,0 +1,162 @@
+// The vertex diff and the tolerance checks it applies.
+#include "fixedlight/conformance/vertex_diff.h"
+
+#include <bit>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+namespace fl::conformance {
+
+double ulp_distance(float a, float b) {
+  if (std::isnan(a) || std::isnan(b)) return (std::isnan(a) && std::isnan(b)) ? 0.0 : 1e30;
+  if (a == b) return 0.0;  // includes +0 / -0
+  // Map the bit patterns onto a monotonic integer line.
+  auto ordered = [](float f) {
+    const int32_t i = std::bit_cast<int32_t>(f);
+    return i < 0 ? int64_t(INT32_MIN) - int64_t(i) : int64_t(i);
+  };
+  return std::fabs(double(ordered(a) - ordered(b)));
+}
+
+void QuantityStats::add(double engine, float reference) {
+  const double d = std::fabs(engine - double(reference));
+  const double e = std::isnan(d) ? 1e30 : d;
+  max_abs = std::max(max_abs, e);
+  sum_abs += e;
+  max_ulps = std::max(max_ulps, ulp_distance(static_cast<float>(engine), reference));
+  ++count;
+}
+
+std::string_view quantity_name(int q) {
+  static constexpr std::string_view names[] = {"x", "y", "z", "r", "g", "b", "a"};
+  return names[q];
+}
+
+namespace {
+
+std::string_view token_name(raster::FeedbackToken t) {
+  switch (t) {
+    case raster::FeedbackToken::PassThrough: return "GL_PASS_THROUGH_TOKEN";
+    case raster::FeedbackToken::Point: return "GL_POINT_TOKEN";
+    case raster::FeedbackToken::Line: return "GL_LINE_TOKEN";
+    case raster::FeedbackToken::LineReset: return "GL_LINE_RESET_TOKEN";
+    case raster::FeedbackToken::Polygon: return "GL_POLYGON_TOKEN";
+  }
+  return "?";
+}
+
+// Whether one colour channel is inside the policy for this mode and driver.
+bool color_within(Arithmetic mode, Driver driver, double engine, float reference) {
+  const double d = std::fabs(engine - double(reference));
+  if (std::isnan(d)) return std::isnan(engine) && std::isnan(reference);
+  if (mode == Arithmetic::Spec) return d <= kSpecColorAbsolute.value;
+  if (driver == Driver::Softpipe) return ulp_distance(float(engine), reference) <= kColorUlpsSoftpipe.value;
+  const double scale = std::max(std::fabs(engine), std::fabs(double(reference)));
+  return d <= kColorRelativeLlvmpipe.value * scale + kColorAbsoluteLlvmpipe.value;
+}
+
+}  // namespace
+
+template <class T>
+VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raster::FeedbackItem<T>>& engine,
+                         const std::vector<raster::FeedbackItem<float>>& reference) {
+  VertexDiff diff;
+  diff.mode = mode;
+  diff.driver = driver;
+  const std::size_t n = std::min(engine.size(), reference.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& e = engine[i];
+    const auto& r = reference[i];
+    if (e.token != r.token || (e.token == raster::FeedbackToken::PassThrough && e.pass_through != r.pass_through)) {
+      std::ostringstream os;
+      os << "token " << i << " differs: engine " << token_name(e.token);
+      if (e.token == raster::FeedbackToken::PassThrough) os << " " << e.pass_through;
+      os << ", reference " << token_name(r.token);
+      if (r.token == raster::FeedbackToken::PassThrough) os << " " << r.pass_through;
+      os << " (draw " << r.draw_index << ")";
+      diff.structure_ok = false;
+      diff.structure_message = os.str();
+      return diff;
+    }
+    for (int k = 0; k < e.count; ++k) {
+      VertexPair p;
+      p.item = i;
+      p.slot = k;
+      p.draw = r.draw_index;
+      p.stream_index = e.v[k].source;
+      p.engine.window = cast3<double>(e.v[k].window);
+      p.engine.color = cast4<double>(e.v[k].color);
+      p.engine.secondary = cast4<double>(e.v[k].secondary);
+      p.engine.source = e.v[k].source;
+      p.engine.color_stale = e.v[k].color_stale;
+      p.reference = r.v[k];
+      ++diff.vertices;
+      bool bad = false;
+      for (int q = kX; q <= kZ; ++q) diff.stats[q].add(p.engine.window[q], p.reference.window[q]);
+      p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
+                                  std::fabs(p.engine.window.y - p.reference.window.y));
+      const double dz = std::fabs(p.engine.window.z - p.reference.window.z);
+      if (!(p.position_error <= kWindowXY.value) || !(dz <= kWindowZ.value)) bad = true;
+      if (diff.vertices == 1 || p.position_error > diff.worst_position.position_error) diff.worst_position = p;
+      if (diff.vertices == 1 ||
+          dz > std::fabs(diff.worst_depth.engine.window.z - double(diff.worst_depth.reference.window.z)))
+        diff.worst_depth = p;
+      if (p.engine.color_stale) {
+        ++diff.stale_colors;
+      } else {
+        for (int c = 0; c < 4; ++c) {
+          diff.stats[kR + c].add(p.engine.color[c], p.reference.color[c]);
+          const double d = std::fabs(p.engine.color[c] - double(p.reference.color[c]));
+          p.color_error = std::max(p.color_error, std::isnan(d) ? 1e30 : d);
+          p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
+          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) bad = true;
+        }
+        const bool first = diff.vertices - diff.stale_colors == 1;
+        if (first || p.color_error > diff.worst_color.color_error ||
+            (p.color_error == diff.worst_color.color_error && p.color_ulps > diff.worst_color.color_ulps))
+          diff.worst_color = p;
+      }
+      if (bad) {
+        ++diff.out_of_tolerance;
+        if (diff.violations.size() < 8) {
+          std::ostringstream os;
+          os.precision(9);
+          os << "draw " << p.draw << " token " << i << " vertex " << k << " (stream index " << p.stream_index
+             << "): engine xyz " << p.engine.window << " rgba " << p.engine.color << ", reference xyz "
+             << p.reference.window << " rgba " << p.reference.color;
+          diff.violations.push_back(os.str());
+        }
+      }
+    }
+  }
+  if (engine.size() != reference.size() && diff.structure_ok) {
+    std::ostringstream os;
+    os << "the engine wrote " << engine.size() << " feedback tokens, the reference " << reference.size();
+    if (n < reference.size()) os << "; the reference continues with " << token_name(reference[n].token)
+                                 << " in draw " << reference[n].draw_index;
+    if (n < engine.size()) os << "; the engine continues with " << token_name(engine[n].token)
+                              << " in draw " << engine[n].draw_index;
+    diff.structure_ok = false;
+    diff.structure_message = os.str();
+  }
+  return diff;
+}
+
+std::vector<ErrorMismatch> diff_errors(const std::vector<GLError>& engine, const std::vector<GLError>& reference) {
+  std::vector<ErrorMismatch> out;
+  const std::size_t n = std::max(engine.size(), reference.size());
+  for (std::size_t i = 0; i < n; ++i) {
+    const GLError e = i < engine.size() ? engine[i] : GLError::NoError;
+    const GLError r = i < reference.size() ? reference[i] : GLError::NoError;
+    if (e != r) out.push_back({i, e, r});
+  }
+  return out;
+}
+
+template VertexDiff diff_vertices<float>(Arithmetic, Driver, const std::vector<raster::FeedbackItem<float>>&,
+                                         const std::vector<raster::FeedbackItem<float>>&);
+template VertexDiff diff_vertices<double>(Arithmetic, Driver, const std::vector<raster::FeedbackItem<double>>&,
+                                          const std::vector<raster::FeedbackItem<float>>&);
+
+}  // namespace fl::conformance

@@ -1,0 +1,149 @@
+// fixedlight: the command-line program. Thin: argument parsing and printing; the work is in the
+// libraries.
+//
+//   fixedlight render SCENE -o OUT.png [--backend engine|osmesa] [--frame K]
+//   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE]
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "fixedlight/conformance/compare.h"
+#include "fixedlight/conformance/image_io.h"
+#include "fixedlight/conformance/reference.h"
+#include "fixedlight/scenes/parser.h"
+
+namespace fc = fl::conformance;
+
+namespace {
+
+constexpr int kExitOk = 0;
+constexpr int kExitFail = 1;
+constexpr int kExitBadInput = 2;
+
+fc::Driver parse_driver(const std::string& s) {
+  return s == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
+}
+
+int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame) {
+  fl::scenes::Scene scene;
+  try {
+    scene = fl::scenes::load_scene(scene_path);
+  } catch (const fl::scenes::ParseError& e) {
+    std::cerr << e.what() << "\n";
+    return kExitBadInput;
+  }
+  const std::filesystem::path out_path(out);
+  const std::string ext = out_path.extension().string();
+  if (ext != ".png" && ext != ".exr") {
+    std::cerr << "fixedlight render: -o " << out << ": the output must end in .png or .exr\n";
+    return kExitBadInput;
+  }
+  const int frames = static_cast<int>(scene.frame_ends.size());
+  if (frame >= frames || frame < -1) {
+    std::cerr << fmt::format("fixedlight render: --frame {}: {} has {} frame{} (0 to {})\n", frame, scene_path,
+                             frames, frames == 1 ? "" : "s", frames - 1);
+    return kExitBadInput;
+  }
+  const int k = frame < 0 ? frames - 1 : frame;
+  if (backend == "engine") {
+    std::cerr << "fixedlight render: the engine's rasterizer is not available yet; use --backend osmesa\n";
+    return kExitBadInput;
+  }
+  fc::ReferenceOptions ro;
+  ro.feedback = false;
+  const fc::ReferenceRun run = fc::run_reference(scene_path, ro);
+  if (run.status != fc::ReferenceRun::Status::Ok) {
+    std::cerr << fmt::format("fixedlight render: {}: the reference {}: {}\n", scene_path, fc::status_name(run.status),
+                             run.message);
+    return run.status == fc::ReferenceRun::Status::BadInput ? kExitBadInput : kExitFail;
+  }
+  if (k >= static_cast<int>(run.frames.size())) {
+    std::cerr << fmt::format("fixedlight render: {}: the reference returned {} frames\n", scene_path, run.frames.size());
+    return kExitFail;
+  }
+  const fc::Frame& f = run.frames[k];
+  try {
+    if (ext == ".png") {
+      fc::write_png(out_path, {f.width, f.height, f.rgba});
+    } else {
+      fc::FloatImage img;
+      img.width = f.width;
+      img.height = f.height;
+      img.rgba.resize(f.rgba.size());
+      for (std::size_t i = 0; i < f.rgba.size(); ++i) img.rgba[i] = f.rgba[i] / 255.0f;
+      if (!f.depth.empty()) {
+        img.depth.resize(f.depth.size());
+        for (std::size_t i = 0; i < f.depth.size(); ++i) img.depth[i] = float(f.depth[i] / 16777215.0);
+      }
+      fc::write_exr(out_path, img);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight render: " << e.what() << "\n";
+    return kExitFail;
+  }
+  std::cout << fmt::format("{}: frame {} of {} ({}x{}, {}) written by {}\n", out, k, frames, f.width, f.height,
+                           run.renderer, backend);
+  return kExitOk;
+}
+
+int run_compare(const std::string& scene_path, const std::string& driver, const std::string& json_path,
+                double time_limit) {
+  fc::CompareOptions o;
+  o.driver = parse_driver(driver);
+  o.time_limit_seconds = time_limit;
+  const fc::SceneComparison c = fc::compare_scene(scene_path, o);
+  print_comparison(std::cout, c);
+  if (!json_path.empty()) {
+    try {
+      fc::write_file_atomically(json_path, fc::comparison_json(c).dump(2) + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight compare: " << e.what() << "\n";
+      return kExitFail;
+    }
+  }
+  if (c.verdict == fc::Verdict::Error) {
+    std::cerr << "fixedlight compare: " << c.reason << "\n";
+    return c.reference_status == fc::ReferenceRun::Status::BadInput || c.renderer.empty() ? kExitBadInput
+                                                                                          : kExitFail;
+  }
+  return c.verdict == fc::Verdict::Fail ? kExitFail : kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"fixedlight: OpenGL 1.x fixed-function lighting and rasterization, checked against Mesa's OSMesa"};
+  app.require_subcommand(1);
+
+  std::string scene, out, backend = "engine", driver = "llvmpipe", json;
+  int frame = -1;
+  double time_limit = 120.0;
+
+  CLI::App* render = app.add_subcommand("render", "Render one frame of a scene to RGBA8 PNG or float OpenEXR");
+  render->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
+  render->add_option("-o,--output", out, "Output image: .png (RGBA8, top row first) or .exr (float RGBA + Z)")
+      ->required();
+  render->add_option("--backend", backend, "Who renders: the engine or Mesa's OSMesa")
+      ->check(CLI::IsMember({"engine", "osmesa"}));
+  render->add_option("--frame", frame, "Frame number, from 0 (default: the last)");
+
+  CLI::App* compare = app.add_subcommand("compare", "Run a scene through the engine and OSMesa and diff them");
+  compare->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
+  compare->add_option("--driver", driver, "The reference's gallium driver")
+      ->check(CLI::IsMember({"llvmpipe", "softpipe"}));
+  compare->add_option("--json", json, "Also write every figure as JSON to this file");
+  compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? kExitOk : kExitBadInput;
+  }
+  if (render->parsed()) return run_render(scene, out, backend, frame);
+  if (compare->parsed()) return run_compare(scene, driver, json, time_limit);
+  return kExitBadInput;
+}
