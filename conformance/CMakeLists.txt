@@ -27,3 +27,14 @@ configure_file(known_defects_data.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/known_defec
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/known_defects.json)
 target_sources(fl_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/known_defects_data.cpp)
 target_link_libraries(fl_conformance PRIVATE PNG::PNG OpenEXR::OpenEXR)
+
+# Every corpus scene is a CTest test per driver (label conformance): `ctest -L conformance -j2`.
+file(GLOB fl_corpus_scenes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/corpus/*.scn)
+foreach(scene ${fl_corpus_scenes})
+  get_filename_component(scene_name ${scene} NAME_WE)
+  foreach(driver llvmpipe softpipe)
+    add_test(NAME "conformance: ${scene_name} (${driver})"
+             COMMAND fixedlight compare ${scene} --driver ${driver})
+    set_tests_properties("conformance: ${scene_name} (${driver})" PROPERTIES LABELS conformance TIMEOUT 300)
+  endforeach()
+endforeach()

@@ -3,6 +3,7 @@
 //
 //   fixedlight render SCENE -o OUT.png [--backend engine|osmesa] [--frame K]
 //   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE]
+//   fixedlight conform [SCENES or folders...] [--driver llvmpipe|softpipe|both] [--report DIR]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -13,6 +14,7 @@
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
+#include "fixedlight/conformance/runner.h"
 #include "fixedlight/scenes/parser.h"
 
 namespace fc = fl::conformance;
@@ -112,6 +114,38 @@ int run_compare(const std::string& scene_path, const std::string& driver, const 
   return c.verdict == fc::Verdict::Fail ? kExitFail : kExitOk;
 }
 
+int run_conform(const std::vector<std::string>& paths, const std::string& driver, const std::string& report,
+                double time_limit) {
+  std::vector<std::filesystem::path> scenes;
+  try {
+    scenes = fc::collect_scenes(paths.empty() ? std::vector<std::string>{"scenes/corpus"} : paths);
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight conform: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  fc::RunnerOptions o;
+  o.time_limit_seconds = time_limit;
+  if (driver == "both") o.drivers = {fc::Driver::Llvmpipe, fc::Driver::Softpipe};
+  else o.drivers = {parse_driver(driver)};
+  const fc::RunSummary s = fc::run_scenes(scenes, o, [](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
+    std::cout << fmt::format("[{}/{}] {} ({}): {}\n", done, total, c.scene_name, fc::driver_name(c.driver),
+                             fc::verdict_name(c.verdict))
+              << std::flush;
+  });
+  std::cout << "\n";
+  fc::print_summary(std::cout, s);
+  if (!report.empty()) {
+    try {
+      fc::write_report(report, s);
+      std::cout << "report: " << report << "\n";
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight conform: " << e.what() << "\n";
+      return kExitFail;
+    }
+  }
+  return s.ok() ? kExitOk : kExitFail;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,6 +171,15 @@ int main(int argc, char** argv) {
   compare->add_option("--json", json, "Also write every figure as JSON to this file");
   compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)");
 
+  std::vector<std::string> conform_paths;
+  std::string report;
+  CLI::App* conform = app.add_subcommand("conform", "Compare every scene of the corpus (or the given ones) and summarise");
+  conform->add_option("scenes", conform_paths, "Scene files or folders (default: scenes/corpus)");
+  conform->add_option("--driver", driver, "The reference's gallium driver, or both")
+      ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
+  conform->add_option("--report", report, "Write a report folder (summary and per-scene JSON)");
+  conform->add_option("--time-limit", time_limit, "Seconds the reference may take per scene (default 120)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -145,5 +188,6 @@ int main(int argc, char** argv) {
   }
   if (render->parsed()) return run_render(scene, out, backend, frame);
   if (compare->parsed()) return run_compare(scene, driver, json, time_limit);
+  if (conform->parsed()) return run_conform(conform_paths, driver, report, time_limit);
   return kExitBadInput;
 }

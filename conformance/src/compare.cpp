@@ -54,12 +54,18 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   }
 
   const auto t0 = std::chrono::steady_clock::now();
-  const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene);
-  const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene);
+  EngineOptions eo;
+  eo.keep_draws = !ref.color_sums.empty();
+  const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
+  const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, eo);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   c.float_diff = diff_vertices(Arithmetic::Float, options.driver, fl32.feedback, ref.feedback);
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, fl64.feedback, ref.feedback);
+  if (!ref.color_sums.empty()) {
+    c.float_sums = diff_color_sums(options.driver, fl32.draws, ref.color_sums);
+    c.spec_sums = diff_color_sums(options.driver, fl64.draws, ref.color_sums);
+  }
   c.error_mismatches = diff_errors(fl32.log.errors, ref.errors);
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
 
@@ -67,6 +73,10 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   if (!c.float_diff.structure_ok) problems.push_back("feedback structure: " + c.float_diff.structure_message);
   else if (c.float_diff.out_of_tolerance)
     problems.push_back(fmt::format("{} vertices outside tolerance (float mode)", c.float_diff.out_of_tolerance));
+  if (c.float_sums.out_of_tolerance)
+    problems.push_back(fmt::format("{} colour sums outside tolerance (float mode)", c.float_sums.out_of_tolerance));
+  if (c.spec_sums.out_of_tolerance)
+    problems.push_back(fmt::format("{} colour sums outside tolerance (spec mode)", c.spec_sums.out_of_tolerance));
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance)
     problems.push_back(fmt::format("{} vertices outside tolerance (spec mode)", c.spec_diff.out_of_tolerance));
   if (!c.error_mismatches.empty()) {
@@ -122,6 +132,32 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
   for (const std::string& v : d.violations) os << "      " << v << "\n";
 }
 
+void print_sums(std::ostream& os, const char* label, const ColorSumDiff& d) {
+  os << fmt::format("  {:<6} max abs r/g/b {:.4e} {:.4e} {:.4e}, max ulps {:.0f} {:.0f} {:.0f}; {} outside tolerance\n",
+                    label, d.stats[0].max_abs, d.stats[1].max_abs, d.stats[2].max_abs, d.stats[0].max_ulps,
+                    d.stats[1].max_ulps, d.stats[2].max_ulps, d.out_of_tolerance);
+  if (d.vertices)
+    os << fmt::format("    worst: stream index {}: engine ({:.9g}, {:.9g}, {:.9g}) reference ({:.9g}, {:.9g}, {:.9g})\n",
+                      d.worst_stream_index, d.worst_engine.x, d.worst_engine.y, d.worst_engine.z,
+                      d.worst_reference.x, d.worst_reference.y, d.worst_reference.z);
+  for (const std::string& v : d.violations) os << "      " << v << "\n";
+}
+
+nlohmann::json sums_json(const ColorSumDiff& d) {
+  nlohmann::json j;
+  j["vertices"] = d.vertices;
+  j["missing"] = d.missing;
+  j["out_of_tolerance"] = d.out_of_tolerance;
+  for (int c = 0; c < 3; ++c)
+    j["quantities"][std::string(quantity_name(kR + c))] = {
+        {"max_abs", d.stats[c].max_abs}, {"mean_abs", d.stats[c].mean_abs()}, {"max_ulps", d.stats[c].max_ulps}};
+  j["worst"] = {{"stream_index", d.worst_stream_index},
+                {"engine", {d.worst_engine.x, d.worst_engine.y, d.worst_engine.z}},
+                {"reference", {d.worst_reference.x, d.worst_reference.y, d.worst_reference.z}}};
+  j["violations"] = d.violations;
+  return j;
+}
+
 nlohmann::json stats_json(const VertexDiff& d) {
   nlohmann::json j;
   j["structure_ok"] = d.structure_ok;
@@ -169,6 +205,12 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                     c.float_diff.stale_colors);
   print_diff(os, "float", c.float_diff);
   print_diff(os, "spec", c.spec_diff);
+  if (c.float_sums.measured) {
+    os << fmt::format("colour sums (front primary + secondary, from a GL_FLOAT buffer): {} vertices, {} not drawn by the reference\n",
+                      c.float_sums.vertices, c.float_sums.missing);
+    print_sums(os, "float", c.float_sums);
+    print_sums(os, "spec", c.spec_sums);
+  }
   if (c.defect) os << fmt::format("known reference defect listed for this scene: {} ({})\n", c.defect->id, c.defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
@@ -195,6 +237,10 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   if (c.verdict != Verdict::Error || !c.renderer.empty()) {
     j["vertex_diff"]["float"] = stats_json(c.float_diff);
     j["vertex_diff"]["spec"] = stats_json(c.spec_diff);
+    if (c.float_sums.measured) {
+      j["color_sums"]["float"] = sums_json(c.float_sums);
+      j["color_sums"]["spec"] = sums_json(c.spec_sums);
+    }
   }
   if (c.defect) j["known_defect"] = c.defect->id;
   return j;

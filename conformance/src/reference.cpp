@@ -211,6 +211,9 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
       f.depth = r.vec<uint32_t>();
       run.frames.push_back(std::move(f));
     }
+    const std::vector<float> sums = r.vec<float>();
+    for (std::size_t k = 0; k + 3 < sums.size(); k += 4)
+      run.color_sums.push_back({sums[k], sums[k + 1], sums[k + 2], sums[k + 3]});
   } catch (const std::exception& e) {
     run.status = ReferenceRun::Status::Failed;
     run.message = std::string("reading the reference result: ") + e.what() +

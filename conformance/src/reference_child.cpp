@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -175,6 +176,154 @@ class OsmesaBackend : public Backend {
   bool depth_;
 };
 
+// The colour-sum pass: each vertex the scene submits is drawn alone as a one-pixel point into
+// its own pixel of a GL_FLOAT buffer, where the fragment stage stores primary + secondary colour
+// unclamped. Lighting never depends on the projection or the viewport, so a per-vertex
+// projection that puts the vertex on its pixel changes nothing of its colour. Points take the
+// front colour, so this pass sees the front face's colour sum of every vertex.
+class ColorSumBackend : public Backend {
+ public:
+  static constexpr int kSide = 512;  // the float buffer is kSide x kSide: one pixel per vertex
+
+  ColorSumBackend(OsmesaBackend& inner, const GLfloat* buffer) : inner_(inner), buffer_(buffer) {}
+
+  void call(const Call& c, const std::vector<ArrayDecl>& arrays) override {
+    if (in_block_) {
+      switch (c.fn) {
+        case Fn::End:
+          finish_draw();
+          in_block_ = false;
+          return;
+        case Fn::Vertex2f: case Fn::Vertex2d: case Fn::Vertex3f: case Fn::Vertex3d: case Fn::Vertex4f:
+        case Fn::Vertex4d: case Fn::Vertex2fv: case Fn::Vertex2dv: case Fn::Vertex3fv: case Fn::Vertex3dv:
+        case Fn::Vertex4fv: case Fn::Vertex4dv:
+          point([&] { inner_.call(c, arrays); });
+          return;
+        case Fn::ArrayElement:
+          // Inside the block it updates the current normal and colour, then emits a vertex.
+          if (vertex_array_enabled()) point([&] { inner_.call(c, arrays); });
+          else inner_.call(c, arrays);
+          return;
+        case Fn::Normal3f: case Fn::Normal3d: case Fn::Normal3fv: case Fn::Normal3dv:
+        case Fn::Color3f: case Fn::Color3d: case Fn::Color3ub: case Fn::Color4f: case Fn::Color4d:
+        case Fn::Color4ub: case Fn::Color3fv: case Fn::Color3dv: case Fn::Color3ubv: case Fn::Color4fv:
+        case Fn::Color4dv: case Fn::Color4ubv: case Fn::Materialf: case Fn::Materiali: case Fn::Materialfv:
+        case Fn::Materialiv:
+          inner_.call(c, arrays);  // current attributes: the same outside Begin/End
+          return;
+        default:
+          return;  // not allowed inside Begin/End: a GL error that changes nothing
+      }
+    }
+    switch (c.fn) {
+      case Fn::Begin:
+        if (c.args[0].integer >= 0 && c.args[0].integer <= GL_POLYGON) in_block_ = true;
+        return;
+      case Fn::DrawArrays:
+      case Fn::DrawElements:
+        array_draw(c, arrays);
+        return;
+      default:
+        inner_.call(c, arrays);
+    }
+  }
+  GLError take_error(bool) override {
+    while (glGetError() != GL_NO_ERROR) {
+    }
+    return GLError::NoError;
+  }
+  void pass_through(uint32_t) override {}
+  void texcoord_array(const float* data, bool enable) override { inner_.texcoord_array(data, enable); }
+  void end_frame(int) override {}
+
+  // Four floats per vertex the scene submitted, in submission order; NaN where no pixel was drawn.
+  std::vector<float> sums;
+
+ private:
+  bool vertex_array_enabled() const {
+    GLboolean on = GL_FALSE;
+    glGetBooleanv(GL_VERTEX_ARRAY, &on);
+    return on == GL_TRUE;
+  }
+
+  // Draws one vertex through `emit` into the next free pixel.
+  template <class Emit>
+  void point(Emit emit) {
+    if (pending_ == std::size_t(kSide) * kSide) finish_draw();
+    if (pending_ == 0) save_state();
+    const int px = static_cast<int>(pending_ % kSide), py = static_cast<int>(pending_ / kSide);
+    // clip = (tx * w_eye, ty * w_eye, 0, w_eye): the point lands on pixel (px, py) whatever its
+    // eye position (w_eye is 1 for the usual affine modelview and w = 1 vertices).
+    const GLfloat tx = (2.0f * (px + 0.5f)) / kSide - 1.0f, ty = (2.0f * (py + 0.5f)) / kSide - 1.0f;
+    const GLfloat proj[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, tx, ty, 0, 1};
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(proj);
+    glMatrixMode(GL_MODELVIEW);
+    glBegin(GL_POINTS);
+    emit();
+    glEnd();
+    ++pending_;
+  }
+
+  void array_draw(const Call& c, const std::vector<ArrayDecl>& arrays) {
+    if (!vertex_array_enabled()) return;
+    const GLint count = static_cast<GLint>(c.args[c.fn == Fn::DrawArrays ? 2 : 1].integer);
+    if (count < 0) return;
+    // glArrayElement updates the current normal and colour; a draw call does not: restore them.
+    GLfloat color[4], normal[3];
+    glGetFloatv(GL_CURRENT_COLOR, color);
+    glGetFloatv(GL_CURRENT_NORMAL, normal);
+    for (GLint k = 0; k < count; ++k) {
+      GLint index;
+      if (c.fn == Fn::DrawArrays) {
+        index = static_cast<GLint>(c.args[1].integer) + k;
+      } else {
+        const void* p = c.args[3].pointer(arrays);
+        const GLenum type = static_cast<GLenum>(c.args[2].integer);
+        index = type == GL_UNSIGNED_BYTE    ? static_cast<const GLubyte*>(p)[k]
+                : type == GL_UNSIGNED_SHORT ? static_cast<const GLushort*>(p)[k]
+                                            : static_cast<GLint>(static_cast<const GLuint*>(p)[k]);
+      }
+      point([&] { glArrayElement(index); });
+    }
+    finish_draw();
+    glColor4fv(color);
+    glNormal3fv(normal);
+  }
+
+  void save_state() {
+    glGetIntegerv(GL_MATRIX_MODE, &matrix_mode_);
+    glGetFloatv(GL_PROJECTION_MATRIX, projection_);
+    glPushAttrib(GL_VIEWPORT_BIT | GL_ENABLE_BIT | GL_POINT_BIT | GL_POLYGON_BIT);
+    glViewport(0, 0, kSide, kSide);
+    glDisable(GL_DEPTH_TEST);
+    glPointSize(1.0f);
+  }
+
+  void finish_draw() {
+    if (pending_ == 0) return;
+    glFinish();
+    for (std::size_t k = 0; k < pending_; ++k) {
+      const GLfloat* px = buffer_ + k * 4;  // row 0 at the bottom, pixel k at (k % side, k / side)
+      sums.insert(sums.end(), px, px + 4);
+      const GLfloat nan[4] = {NAN, NAN, NAN, NAN};
+      std::memcpy(const_cast<GLfloat*>(px), nan, sizeof nan);  // unwritten pixels read as NaN
+    }
+    glPopAttrib();
+    glMatrixMode(GL_PROJECTION);
+    glLoadMatrixf(projection_);
+    glMatrixMode(static_cast<GLenum>(matrix_mode_));
+    pending_ = 0;
+  }
+
+  OsmesaBackend& inner_;
+  const GLfloat* buffer_;
+  bool in_block_ = false;
+  std::size_t pending_ = 0;
+  GLint matrix_mode_ = GL_MODELVIEW;
+  GLfloat projection_[16];
+};
+
 struct Context {
   OSMesaContext ctx = nullptr;
   std::vector<GLubyte> buffer;
@@ -191,6 +340,20 @@ struct Context {
     if (ctx) OSMesaDestroyContext(ctx);
   }
 };
+
+bool uses_separate_specular(const scenes::Scene& scene) {
+  for (const Call& c : scene.calls) {
+    if (c.fn == Fn::LightModeli && c.args[0].integer == GL_LIGHT_MODEL_COLOR_CONTROL &&
+        c.args[1].integer == GL_SEPARATE_SPECULAR_COLOR)
+      return true;
+    if (c.fn == Fn::LightModelf && c.args[0].integer == GL_LIGHT_MODEL_COLOR_CONTROL &&
+        c.args[1].real == double(GL_SEPARATE_SPECULAR_COLOR))
+      return true;
+    if ((c.fn == Fn::LightModeliv || c.fn == Fn::LightModelfv) && c.args[0].integer == GL_LIGHT_MODEL_COLOR_CONTROL)
+      return true;  // whatever the array holds, a pass costs little
+  }
+  return false;
+}
 
 int write_result(const wire::Writer& w) {
   const auto& b = w.bytes();
@@ -279,6 +442,30 @@ int reference_child_main(int argc, char** argv) {
     }
   }
 
+  // The colour sum (primary + secondary) per vertex, when the scene asks for a separate
+  // specular colour: feedback has no secondary colour.
+  std::vector<float> color_sums;
+  if (want_feedback && uses_separate_specular(scene)) {
+    OSMesaContext ctx = OSMesaCreateContextExt(OSMESA_RGBA, 0, 0, 0, nullptr);
+    std::vector<GLfloat> fbuf(std::size_t(ColorSumBackend::kSide) * ColorSumBackend::kSide * 4, NAN);
+    if (ctx && OSMesaMakeCurrent(ctx, fbuf.data(), GL_FLOAT, ColorSumBackend::kSide, ColorSumBackend::kSide)) {
+      auto clamp = reinterpret_cast<ClampColorFn>(OSMesaGetProcAddress("glClampColor"));
+      if (clamp) {
+        clamp(0x891A /* GL_CLAMP_VERTEX_COLOR */, GL_FALSE);
+        clamp(0x891B /* GL_CLAMP_FRAGMENT_COLOR */, GL_FALSE);
+      }
+      // The scene's own viewport default is its window; the float buffer is bigger.
+      glViewport(0, 0, scene.window_width, scene.window_height);
+      OsmesaBackend inner(nullptr, ColorSumBackend::kSide, ColorSumBackend::kSide, nullptr, ctx, false);
+      ColorSumBackend b(inner, fbuf.data());
+      ReplayOptions o;
+      o.markers = false;
+      replay(scene, b, o);
+      color_sums = std::move(b.sums);
+    }
+    if (ctx) OSMesaDestroyContext(ctx);
+  }
+
   put_header(w, ReferenceRun::Status::Ok, "");
   w.str(renderer);
   w.str(version);
@@ -291,6 +478,7 @@ int reference_child_main(int argc, char** argv) {
     w.vec(f.rgba);
     w.vec(f.depth);
   }
+  w.vec(color_sums);
   return write_result(w);
 }
 

@@ -97,7 +97,8 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
       const double dz = std::fabs(p.engine.window.z - p.reference.window.z);
-      if (!(p.position_error <= kWindowXY.value) || !(dz <= kWindowZ.value)) bad = true;
+      const double z_bound = mode == Arithmetic::Spec ? kSpecWindowZ.value : kWindowZ.value;
+      if (!(p.position_error <= kWindowXY.value) || !(dz <= z_bound)) bad = true;
       if (diff.vertices == 1 || p.position_error > diff.worst_position.position_error) diff.worst_position = p;
       if (diff.vertices == 1 ||
           dz > std::fabs(diff.worst_depth.engine.window.z - double(diff.worst_depth.reference.window.z)))
@@ -142,6 +143,59 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
   }
   return diff;
 }
+
+template <Arithmetic A>
+ColorSumDiff diff_color_sums(Driver driver, const std::vector<raster::ProcessedDraw<A>>& draws,
+                             const std::vector<Vec4f>& reference) {
+  using T = Scalar<A>;
+  ColorSumDiff diff;
+  diff.measured = true;
+  for (const auto& d : draws) {
+    for (std::size_t i = 0; i < d.size(); ++i) {
+      const uint64_t k = d.stream_index[i];
+      if (k >= reference.size()) continue;
+      const Vec4f& r = reference[k];
+      if (std::isnan(r.x)) {
+        ++diff.missing;
+        continue;
+      }
+      // The fragment stage adds the two colours (rgb) in the arithmetic of the mode.
+      const Vec4<T>& p = d.lit[i].primary[0];
+      const Vec4<T>& s = d.lit[i].secondary[0];
+      const Vec4d e{double(T(p.x + s.x)), double(T(p.y + s.y)), double(T(p.z + s.z)), double(p.w)};
+      ++diff.vertices;
+      double err = 0.0;
+      bool bad = false;
+      for (int c = 0; c < 3; ++c) {
+        diff.stats[c].add(e[c], r[c]);
+        const double dc = std::fabs(e[c] - double(r[c]));
+        err = std::max(err, std::isnan(dc) ? 1e30 : dc);
+        if (!color_within(A, driver, e[c], r[c])) bad = true;
+      }
+      if (diff.vertices == 1 || err > diff.worst_error) {
+        diff.worst_error = err;
+        diff.worst_stream_index = static_cast<int64_t>(k);
+        diff.worst_engine = e;
+        diff.worst_reference = cast4<double>(r);
+      }
+      if (bad) {
+        ++diff.out_of_tolerance;
+        if (diff.violations.size() < 8) {
+          std::ostringstream os;
+          os.precision(9);
+          os << "stream index " << k << ": engine primary+secondary " << e << ", reference " << r;
+          diff.violations.push_back(os.str());
+        }
+      }
+    }
+  }
+  return diff;
+}
+
+template ColorSumDiff diff_color_sums<Arithmetic::Float>(Driver, const std::vector<raster::ProcessedDraw<Arithmetic::Float>>&,
+                                                         const std::vector<Vec4f>&);
+template ColorSumDiff diff_color_sums<Arithmetic::Spec>(Driver, const std::vector<raster::ProcessedDraw<Arithmetic::Spec>>&,
+                                                        const std::vector<Vec4f>&);
 
 std::vector<ErrorMismatch> diff_errors(const std::vector<GLError>& engine, const std::vector<GLError>& reference) {
   std::vector<ErrorMismatch> out;

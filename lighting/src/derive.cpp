@@ -135,6 +135,30 @@ double cos_degrees_exact(double deg) {
   return std::cos(deg * (std::numbers::pi / 180.0));
 }
 
+// The inverse of the upper-left 3x3 of m in float (adjugate over determinant), stored as the
+// upper 3x3 of a column-major 4x4; identity when singular.
+std::array<float, 16> inverse_upper3x3(const Mat4f& M) {
+  auto a = [&](int r, int c) { return M.at(r, c); };
+  std::array<float, 16> out{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};
+  const float c00 = a(1, 1) * a(2, 2) - a(1, 2) * a(2, 1);
+  const float c01 = a(1, 2) * a(2, 0) - a(1, 0) * a(2, 2);
+  const float c02 = a(1, 0) * a(2, 1) - a(1, 1) * a(2, 0);
+  const float det = a(0, 0) * c00 + a(0, 1) * c01 + a(0, 2) * c02;
+  if (det == 0.0f || !std::isfinite(det)) return out;
+  const float r = 1.0f / det;
+  auto put = [&](int row, int col, float v) { out[col * 4 + row] = v * r; };
+  put(0, 0, c00);
+  put(1, 0, c01);
+  put(2, 0, c02);
+  put(0, 1, a(0, 2) * a(2, 1) - a(0, 1) * a(2, 2));
+  put(1, 1, a(0, 0) * a(2, 2) - a(0, 2) * a(2, 0));
+  put(2, 1, a(0, 1) * a(2, 0) - a(0, 0) * a(2, 1));
+  put(0, 2, a(0, 1) * a(1, 2) - a(0, 2) * a(1, 1));
+  put(1, 2, a(0, 2) * a(1, 0) - a(0, 0) * a(1, 2));
+  put(2, 2, a(0, 0) * a(1, 1) - a(0, 1) * a(1, 0));
+  return out;
+}
+
 template <Arithmetic A>
 LightingKey make_key(const LightingState& s, const ModelviewForLighting<Scalar<A>>& mv,
                      const BatchTraits& batch) {
@@ -188,6 +212,7 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   using T = Scalar<A>;
   DerivedLighting<T> d;
   d.key = make_key<A>(s, mv, batch);
+  d.variations = batch.variations;
   d.material = s.material;
   d.color_material = s.color_material;
   d.eye_from_object = mv.eye_from_object;
@@ -197,7 +222,15 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   // The normal matrix and the rescale factor.
   if constexpr (A == Arithmetic::Float) {
     // Mesa: rows of STATE_MODELVIEW_MATRIX_INVTRANS = the first three columns of the 4x4 inverse.
-    const auto& inv = mv.object_from_eye.m;
+    std::array<float, 16> inv = mv.object_from_eye.m;
+    const auto& m = mv.eye_from_object.m;
+    const bool projective = m[3] != 0.0f || m[7] != 0.0f || m[11] != 0.0f || m[15] != 1.0f;
+    if (projective && !(batch.variations & kMesaNormalMatrixFrom4x4)) {
+      // GL 2.1 2.11.3 transforms normals by the inverse of the upper-left 3x3, which equals the
+      // 4x4 inverse's only when the last row is (0, 0, 0, 1). For a projective modelview the
+      // float mode inverts the 3x3 itself (a known reference defect of Mesa).
+      inv = inverse_upper3x3(mv.eye_from_object);
+    }
     for (int i = 0; i < 3; ++i) d.normal_rows[i] = {inv[4 * i], inv[4 * i + 1], inv[4 * i + 2]};
     // light.c update_modelview_scale: 1/sqrtf(inv[2]^2 + inv[6]^2 + inv[10]^2) unless the
     // matrix is known to preserve length (then exactly 1).

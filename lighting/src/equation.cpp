@@ -102,7 +102,16 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
 
   // get_eye_position: V = modelview * P, all four components (Mesa never divides by w).
   Vec4f V{};
-  if (key.needs_eye_position()) V = transform_point(d.eye_from_object, v.position);
+  if (key.needs_eye_position()) {
+    V = transform_point(d.eye_from_object, v.position);
+    // GL 2.1 2.14.1: V is a homogeneous point and the light and eye vectors use x/w, y/w, z/w.
+    // Mesa's program uses x, y, z as they are (a known reference defect); with w == 1, the
+    // usual case, both are the same and the float mode stays bit-exact.
+    if (V.w != 1.0f && !(d.variations & kMesaVertexWNotDivided)) {
+      const float inv_w = 1.0f / V.w;
+      V = {V.x * inv_w, V.y * inv_w, V.z * inv_w, 1.0f};
+    }
+  }
   Vec3f eye_hat{};
   if (key.local_viewer) eye_hat = mesa::normalize_program(V.xyz());
 
@@ -144,7 +153,10 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     if (L.key.spot) {
       // DP3 spot, -VPpli, spotdir; SLT slt, cos_cutoff, spot; ABS; POW spot, exponent; MUL
       const float spot = dot(-vp, L.spot_direction);
-      const float inside = mesa::slt(L.cos_cutoff, spot);
+      // GL 2.1 2.14.1: the cone includes its edge (dot >= cos cutoff); Mesa's SLT is strict (a
+      // known reference defect, visible only when the dot product equals the cosine exactly).
+      const float inside = (d.variations & kMesaSpotEdgeStrict) ? mesa::slt(L.cos_cutoff, spot)
+                                                                 : (L.cos_cutoff <= spot ? 1.0f : 0.0f);
       att = inside * mesa::pow(std::fabs(spot), L.spot_exponent);
       has_att = true;
     }

@@ -554,7 +554,7 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
                                 std::optional<ProcessedDraw<A>>* out) {
   if (in_begin_end_) return GLError::InvalidOperation;
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
-  if (count < 0 || first < 0) return GLError::InvalidValue;
+  if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
   if (!vertex_array_.enabled) return GLError::NoError;
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {

@@ -33,6 +33,7 @@ struct SceneComparison {
   std::string renderer, version;
   double reference_seconds = 0.0, engine_seconds = 0.0;
   VertexDiff float_diff, spec_diff;
+  ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::size_t calls_with_errors = 0;         // in the reference
   std::vector<ErrorMismatch> error_mismatches;
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one

@@ -35,6 +35,10 @@ struct ReferenceRun {
   std::vector<GLError> errors;   // glGetError per scene call
   std::vector<raster::FeedbackItem<float>> feedback;
   std::vector<Frame> frames;
+  // Front primary + secondary colour per vertex the scene submitted (in submission order), from
+  // the colour-sum pass; empty when the scene never asks for a separate specular colour. NaN where
+  // the reference drew nothing for the vertex.
+  std::vector<Vec4f> color_sums;
   double seconds = 0.0;          // wall time of the child
 };
 

@@ -52,6 +52,12 @@ inline constexpr Bound kWindowZ{
 
 // ---- vertices: engine `spec` mode (double) against the reference ----------------------------
 
+// The reference computes window z in float: in [0.5, 1) one float ulp is 2^-24, one step of the
+// 24-bit depth buffer, and the viewport transform rounds a few times.
+inline constexpr Bound kSpecWindowZ{
+    "window z, spec mode vs reference", 4.0 / 16777216.0,
+    "the reference's float rounding of z: a few ulps, each as large as a 24-bit depth step"};
+
 // The reference computes in float; the spec mode is the exact equation. The difference is the
 // reference's own rounding error, which this bound caps for a pass: a few ulps per operation of
 // a lighting sum of up to 8 lights, plus llvmpipe's pow.

@@ -8,6 +8,7 @@
 #include "fixedlight/conformance/tolerance.h"
 #include "fixedlight/lighting/gl_error.h"
 #include "fixedlight/raster/feedback.h"
+#include "fixedlight/raster/machine.h"
 
 namespace fl::conformance {
 
@@ -56,6 +57,25 @@ template <class T>
 VertexDiff diff_vertices(Arithmetic mode, Driver driver,
                          const std::vector<raster::FeedbackItem<T>>& engine,
                          const std::vector<raster::FeedbackItem<float>>& reference);
+
+// The colour sum (front primary + secondary, rgb) per submitted vertex: what the reference's
+// colour-sum pass measures, since feedback never reports the secondary colour.
+struct ColorSumDiff {
+  bool measured = false;        // the reference ran the colour-sum pass
+  uint64_t vertices = 0;        // vertices compared
+  uint64_t missing = 0;         // vertices the reference drew nothing for (w <= 0 in eye space)
+  QuantityStats stats[3];       // r, g, b
+  int64_t worst_stream_index = -1;
+  Vec4d worst_engine{}, worst_reference{};
+  double worst_error = 0.0;
+  uint64_t out_of_tolerance = 0;
+  std::vector<std::string> violations;
+  bool pass() const { return out_of_tolerance == 0; }
+};
+
+template <Arithmetic A>
+ColorSumDiff diff_color_sums(Driver driver, const std::vector<raster::ProcessedDraw<A>>& draws,
+                             const std::vector<Vec4f>& reference);
 
 // Per-call GL errors of both sides: the calls where they differ.
 struct ErrorMismatch {

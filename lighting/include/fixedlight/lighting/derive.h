@@ -76,6 +76,12 @@ enum Variation : uint32_t {
   // Mesa computes the specular factor as pow(max(n.VP, 0), n.VP) when the shininess is 0 and the
   // light is attenuated or a spot (see equation.cpp).
   kMesaShininessZeroLitExponent = 1u << 0,
+  // Mesa's spot test is strict: a vertex exactly on the cone's edge is outside.
+  kMesaSpotEdgeStrict = 1u << 1,
+  // Mesa lights with the eye-space vertex's x, y, z without dividing by w.
+  kMesaVertexWNotDivided = 1u << 2,
+  // Mesa's normal matrix is the upper 3x3 of the 4x4 inverse, also for projective modelviews.
+  kMesaNormalMatrixFrom4x4 = 1u << 3,
 };
 
 template <class T>
@@ -97,6 +103,7 @@ struct DerivedLighting {
 // Per-batch facts derive() needs besides the state: which material properties vary per vertex.
 struct BatchTraits {
   MaterialMask per_vertex_material = 0;
+  uint32_t variations = 0;  // Variation bits (off in every normal run)
 };
 
 template <Arithmetic A>

@@ -1,0 +1,39 @@
+// The conformance runner: many scenes, one comparison each, a summary and a report folder.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "fixedlight/conformance/compare.h"
+
+namespace fl::conformance {
+
+struct RunnerOptions {
+  std::vector<Driver> drivers{Driver::Llvmpipe};
+  double time_limit_seconds = 120.0;
+  std::filesystem::path report_dir;  // empty: no report
+};
+
+// Expands folders into their *.scn files (sorted), keeps files as given; throws on a path that
+// does not exist.
+std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>& paths);
+
+struct RunSummary {
+  std::vector<SceneComparison> results;
+  std::size_t passed = 0, failed = 0, known_defects = 0, errors = 0;
+  bool ok() const { return failed == 0 && errors == 0; }
+};
+
+// Runs every scene under every driver; `progress` is called after each comparison.
+RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
+                      const std::function<void(const SceneComparison&, std::size_t done, std::size_t total)>&
+                          progress = {});
+
+void print_summary(std::ostream& os, const RunSummary& s);
+// Writes summary.txt, summary.json and one JSON per scene and driver into the folder.
+void write_report(const std::filesystem::path& dir, const RunSummary& s);
+
+}  // namespace fl::conformance
