@@ -91,9 +91,28 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
-  } else if (c.defect) {
+  } else if (c.defect && c.defect->variation == 0) {
     c.verdict = Verdict::KnownDefect;
-    c.reason = c.defect->id + ": " + problems.front();
+    c.reason = c.defect->id + " (not reproducible by the engine): " + problems.front();
+  } else if (c.defect) {
+    // The difference is the listed defect only if the engine with the defect's variation on
+    // reproduces the reference.
+    EngineOptions with;
+    with.keep_draws = eo.keep_draws;
+    with.variations = c.defect->variation;
+    const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
+    const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, quirk.feedback, ref.feedback);
+    const bool sums_ok = ref.color_sums.empty() || diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass();
+    const bool errors_ok = diff_errors(quirk.log.errors, ref.errors).empty();
+    if (qd.pass() && sums_ok && errors_ok) {
+      c.verdict = Verdict::KnownDefect;
+      c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
+                             problems.front(), c.defect->variation_name);
+    } else {
+      c.verdict = Verdict::Fail;
+      c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
+                             problems.front(), c.defect->id, c.defect->variation_name);
+    }
   } else {
     c.verdict = Verdict::Fail;
     c.reason = problems.front();

@@ -224,6 +224,7 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
 template <Arithmetic A>
 EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options) {
   EngineBackend<A> backend(scene, options.keep_draws);
+  backend.machine().set_variations(options.variations);
   EngineRun<A> run;
   run.log = replay(scene, backend);
   run.feedback = backend.feedback().take();

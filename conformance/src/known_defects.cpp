@@ -4,6 +4,9 @@
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
+#include <stdexcept>
+
+#include "fixedlight/lighting/derive.h"
 
 namespace fl::conformance {
 
@@ -21,6 +24,12 @@ const std::vector<KnownDefect>& known_defects() {
       d.spec = j.at("spec").get<std::string>();
       d.mesa = j.at("mesa").get<std::string>();
       d.mesa_versions = j.at("mesa_versions").get<std::vector<std::string>>();
+      if (j.contains("variation") && !j.at("variation").is_null()) {
+        d.variation_name = j.at("variation").get<std::string>();
+        d.variation = lighting::variation_from_name(d.variation_name);
+        if (d.variation == 0) throw std::runtime_error("known_defects.json: unknown variation " + d.variation_name);
+      }
+      if (j.contains("unreproducible")) d.unreproducible = j.at("unreproducible").get<std::string>();
       out.push_back(std::move(d));
     }
     return out;

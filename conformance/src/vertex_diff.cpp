@@ -50,7 +50,8 @@ std::string_view token_name(raster::FeedbackToken t) {
 bool color_within(Arithmetic mode, Driver driver, double engine, float reference) {
   const double d = std::fabs(engine - double(reference));
   if (std::isnan(d)) return std::isnan(engine) && std::isnan(reference);
-  if (mode == Arithmetic::Spec) return d <= kSpecColorAbsolute.value;
+  if (mode == Arithmetic::Spec)
+    return d <= kSpecColorAbsolute.value + kSpecColorRelative.value * std::fabs(double(reference));
   if (driver == Driver::Softpipe) return ulp_distance(float(engine), reference) <= kColorUlpsSoftpipe.value;
   const double scale = std::max(std::fabs(engine), std::fabs(double(reference)));
   return d <= kColorRelativeLlvmpipe.value * scale + kColorAbsoluteLlvmpipe.value;

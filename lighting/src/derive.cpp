@@ -72,6 +72,33 @@ std::string LightingKey::describe() const {
 }
 
 namespace {
+struct VariationName {
+  uint32_t bit;
+  std::string_view name;
+};
+constexpr VariationName kVariationNames[] = {
+    {kMesaShininessZeroLitExponent, "mesa-shininess-zero-lit-exponent"},
+    {kMesaSpotEdgeStrict, "mesa-spot-edge-strict"},
+    {kMesaVertexWNotDivided, "mesa-vertex-w-not-divided"},
+    {kMesaNormalMatrixFrom4x4, "mesa-normal-matrix-4x4"},
+    {kMesaScalarCallsAcceptVectors, "mesa-scalar-calls-accept-vectors"},
+    {kLlvmpipePowZeroIsZero, "llvmpipe-pow-zero-is-zero"},
+};
+}  // namespace
+
+std::string_view variation_name(uint32_t bit) {
+  for (const auto& v : kVariationNames)
+    if (v.bit == bit) return v.name;
+  return "";
+}
+
+uint32_t variation_from_name(std::string_view name) {
+  for (const auto& v : kVariationNames)
+    if (v.name == name) return v.bit;
+  return 0;
+}
+
+namespace {
 
 template <class T>
 Vec4<T> product(const Vec4f& light, const Vec4f& material) {

@@ -57,14 +57,14 @@ void light_one_face_float(const LightingKey& key, uint32_t variations, const Vec
       const float d = lit_in_dots.x;
       lit = {1.0f, mesa::max(d, 0.0f), d > 0.0f ? 1.0f : 0.0f, 1.0f};
     } else {
-      lit = mesa::lit(lit_in_dots);
+      lit = mesa::lit(lit_in_dots, (variations & kLlvmpipePowZeroIsZero) != 0);
     }
     lit = {lit.x * att, lit.y * att, lit.z * att, lit.w * att};
     col0 = {mesa::mad(lit.x, ambient.x, col0.x), mesa::mad(lit.x, ambient.y, col0.y),
             mesa::mad(lit.x, ambient.z, col0.z), mesa::mad(lit.x, ambient.w, col0.w)};
   } else {
     if (!key.shininess_zero) {
-      lit = mesa::lit(lit_in_dots);
+      lit = mesa::lit(lit_in_dots, (variations & kLlvmpipePowZeroIsZero) != 0);
     } else {
       // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots.z
       const Vec4f& s = lit_in_dots;
@@ -285,12 +285,15 @@ void light_vertex_spec(const DerivedLighting<double>& d, std::span<const Materia
       }
       const double ndotvp = std::max(dot(nf, vp), 0.0);
       // h = VP_pli + VP_e, VP_e = (0, 0, 1) or the unit vector from V to the eye.
-      const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
-      const Vec3d h = unit(vp + ve);
-      const double ndoth = std::max(dot(nf, h), 0.0);
-      // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0.
-      const double fi = ndotvp != 0.0 ? 1.0 : 0.0;
-      const double specular_factor = fi * std::pow(ndoth, double(m.shininess));
+      // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0; otherwise there is no specular term at
+      // all, and the half vector (which may then be the zero vector) is not needed.
+      double specular_factor = 0.0;
+      if (ndotvp != 0.0) {
+        const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+        const Vec3d h = unit(vp + ve);
+        const double ndoth = std::max(dot(nf, h), 0.0);
+        specular_factor = std::pow(ndoth, double(m.shininess));
+      }
       const double k = att * spot;
       const Vec3d a = mul(L.ambient.xyz(), Vec3d{double(m.ambient.x), double(m.ambient.y), double(m.ambient.z)});
       const Vec3d dd = mul(L.diffuse.xyz(), Vec3d{double(m.diffuse.x), double(m.diffuse.y), double(m.diffuse.z)});

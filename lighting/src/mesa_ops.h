@@ -19,10 +19,12 @@ inline float min(float a, float b) { return a < b ? a : b; }  // micro_min
 inline float slt(float a, float b) { return a < b ? 1.0f : 0.0f; }  // micro_slt
 
 // LIT: (1, max(x, 0), x > 0 ? pow(max(y, 0), clamp(w, -128, 128)) : 0, 1).
-inline Vec4f lit(const Vec4f& s) {
+// `zero_base_is_zero` gives llvmpipe's pow (lp_build_pow: 0 for a zero base, even 0^0).
+inline Vec4f lit(const Vec4f& s, bool zero_base_is_zero = false) {
   const float y = max(s.y, 0.0f);
   const float w = max(min(s.w, 128.0f), -128.0f);
-  return {1.0f, max(s.x, 0.0f), s.x > 0.0f ? pow(y, w) : 0.0f, 1.0f};
+  const float p = (zero_base_is_zero && y == 0.0f) ? 0.0f : pow(y, w);
+  return {1.0f, max(s.x, 0.0f), s.x > 0.0f ? p : 0.0f, 1.0f};
 }
 
 // NORMALIZE_3FV: scale by 1/sqrtf(len^2) unless the length is 0.

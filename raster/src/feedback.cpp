@@ -4,9 +4,39 @@
 
 #include <GL/gl.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "fixedlight/lighting/fp_env.h"
 
 namespace fl::raster {
+
+namespace {
+
+// The winding of a triangle as the stages after clipping see it. The float mode uses Mesa's
+// determinant as it is. The spec mode computes it in double, which resolves areas the
+// reference's float window coordinates cannot (freeglut's cone apex: two vertices equal in
+// float, 1e-7 pixel apart in double); below float resolution the winding is not a fact of the
+// scene, so the spec mode calls it zero, as the reference does.
+template <Arithmetic A>
+Scalar<A> resolved_det(const PostVertex<Scalar<A>>& a, const PostVertex<Scalar<A>>& b, const PostVertex<Scalar<A>>& c) {
+  using T = Scalar<A>;
+  const T det = triangle_det(a, b, c);
+  if constexpr (A == Arithmetic::Spec) {
+    const T ex = a.window.x - c.window.x, ey = a.window.y - c.window.y;
+    const T fx = b.window.x - c.window.x, fy = b.window.y - c.window.y;
+    // Moving each vertex by delta (the resolution of float window coordinates here) changes
+    // the determinant by at most about 2 delta (|ex| + |ey| + |fx| + |fy|).
+    T extent = 0;
+    for (const auto* v : {&a, &b, &c}) extent = std::max({extent, std::fabs(v->window.x), std::fabs(v->window.y)});
+    const T delta = extent * T(1.0 / (1 << 22));  // two float ulps of the largest coordinate
+    const T sensitivity = 2 * delta * (std::fabs(ex) + std::fabs(ey) + std::fabs(fx) + std::fabs(fy));
+    if (std::fabs(det) <= sensitivity) return T(0);
+  }
+  return det;
+}
+
+}  // namespace
 
 template <Arithmetic A>
 void FeedbackEmitter<A>::pass_through(float value) {
@@ -74,7 +104,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
     }
     for (const Primitive& t : clip_triangle<A>(verts, prim, vp, flat)) {
       PostVertex<T> v[3] = {verts[t.v[0]], verts[t.v[1]], verts[t.v[2]]};
-      const T det = triangle_det(v[0], v[1], v[2]);
+      const T det = resolved_det<A>(v[0], v[1], v[2]);
       if (r.cull) {
         // det < 0 winds counter-clockwise in GL's window frame; det == 0 counts as back.
         const bool front = det != T(0) && ((det < T(0)) == front_ccw);

@@ -189,7 +189,8 @@ template <Arithmetic A>
 GLError Machine<A>::light_f(uint32_t light, uint32_t pname, float param) {
   if (in_begin_end_) return GLError::InvalidOperation;
   if (light < GL_LIGHT0 || light >= GL_LIGHT0 + lighting::kMaxLights) return GLError::InvalidEnum;
-  if (lighting::light_param_count(pname) != 1) return GLError::InvalidEnum;
+  if (lighting::light_param_count(pname) != 1 && !(variations_ & lighting::kMesaScalarCallsAcceptVectors))
+    return GLError::InvalidEnum;
   const float v[4] = {param, 0.0f, 0.0f, 0.0f};
   return light_fv(light, pname, v);
 }
@@ -197,7 +198,8 @@ GLError Machine<A>::light_f(uint32_t light, uint32_t pname, float param) {
 template <Arithmetic A>
 GLError Machine<A>::light_model_f(uint32_t pname, float param) {
   if (in_begin_end_) return GLError::InvalidOperation;
-  if (lighting::light_model_param_count(pname) != 1) return GLError::InvalidEnum;
+  if (lighting::light_model_param_count(pname) != 1 && !(variations_ & lighting::kMesaScalarCallsAcceptVectors))
+    return GLError::InvalidEnum;
   const float v[4] = {param, 0.0f, 0.0f, 0.0f};
   return light_model_fv(pname, v);
 }
@@ -205,7 +207,9 @@ GLError Machine<A>::light_model_f(uint32_t pname, float param) {
 template <Arithmetic A>
 GLError Machine<A>::material_f(uint32_t face, uint32_t pname, float param) {
   if (face != GL_FRONT && face != GL_BACK && face != GL_FRONT_AND_BACK) return GLError::InvalidEnum;
-  if (pname != GL_SHININESS) return GLError::InvalidEnum;
+  // (With Mesa's quirk the other three values are uninitialised memory there; zeros here.)
+  if (pname != GL_SHININESS && !(variations_ & lighting::kMesaScalarCallsAcceptVectors))
+    return GLError::InvalidEnum;
   const float v[4] = {param, 0.0f, 0.0f, 0.0f};
   return material_fv(face, pname, v);
 }
@@ -490,9 +494,11 @@ GLError Machine<A>::client_state(uint32_t array, bool on) {
 }
 
 template <Arithmetic A>
-bool Machine<A>::read_element(const ClientArray& a, int i, double out[4]) {
-  // Floats as given; doubles rounded to float by Mesa's vertex fetch; unsigned bytes normalised
-  // as gallium's fetch does (u_math.h ubyte_to_float: ub * (1/255), not ub/255).
+bool Machine<A>::read_element(const ClientArray& a, int i, double out[4], bool immediate) {
+  // Floats as given; doubles rounded to float by Mesa's vertex fetch. Unsigned bytes: a draw
+  // call's fetch normalises as gallium does (u_math.h ubyte_to_float: ub * (1/255)), while
+  // glArrayElement replays the element through the immediate-mode attribute calls
+  // (api_arrayelt.c), whose UBYTE_TO_FLOAT is ub / 255 -- 1 ulp apart for many values.
   const std::size_t comp = type_size(a.type);
   const std::size_t stride = a.stride ? static_cast<std::size_t>(a.stride) : comp * a.size;
   if (i < 0 || a.data == nullptr) return false;
@@ -505,10 +511,14 @@ bool Machine<A>::read_element(const ClientArray& a, int i, double out[4]) {
       case GL_DOUBLE:
         out[c] = (A == Arithmetic::Float) ? double(float(read_scalar<double>(p))) : read_scalar<double>(p);
         break;
-      case GL_UNSIGNED_BYTE:
-        out[c] = (A == Arithmetic::Float) ? double(float(read_scalar<uint8_t>(p)) * (1.0f / 255.0f))
-                                          : read_scalar<uint8_t>(p) / 255.0;
+      case GL_UNSIGNED_BYTE: {
+        const uint8_t u = read_scalar<uint8_t>(p);
+        if constexpr (A == Arithmetic::Float)
+          out[c] = immediate ? double(float(u) / 255.0f) : double(float(u) * (1.0f / 255.0f));
+        else
+          out[c] = u / 255.0;
         break;
+      }
       case GL_SHORT: out[c] = read_scalar<int16_t>(p); break;
       case GL_INT: out[c] = read_scalar<int32_t>(p); break;
       default: return false;  // the parser accepts no other array types
@@ -520,18 +530,18 @@ bool Machine<A>::read_element(const ClientArray& a, int i, double out[4]) {
 template <Arithmetic A>
 bool Machine<A>::fetch(int i, PendingVertex* v) {
   double pos[4] = {0, 0, 0, 1};
-  if (!read_element(vertex_array_, i, pos)) return false;
+  if (!read_element(vertex_array_, i, pos, false)) return false;
   v->position = {T(pos[0]), T(pos[1]), T(pos[2]), T(pos[3])};
   v->normal = current_normal_;
   if (normal_array_.enabled) {
     double n[4];
-    if (!read_element(normal_array_, i, n)) return false;
+    if (!read_element(normal_array_, i, n, false)) return false;
     v->normal = {T(n[0]), T(n[1]), T(n[2])};
   }
   v->color = current_color_;
   if (color_array_.enabled) {
     double c[4] = {0, 0, 0, 1};
-    if (!read_element(color_array_, i, c)) return false;
+    if (!read_element(color_array_, i, c, false)) return false;
     v->color = {float(c[0]), float(c[1]), float(c[2]), float(c[3])};
   }
   return true;
@@ -542,10 +552,11 @@ GLError Machine<A>::array_element(int i) {
   // glArrayElement acts as the glNormal/glColor/glVertex calls with the arrays' values
   // (GL 2.1 2.8), so it updates the current normal and colour; the vertex call comes last.
   double n[4], c[4] = {0, 0, 0, 1}, p[4] = {0, 0, 0, 1};
-  if (normal_array_.enabled && read_element(normal_array_, i, n)) normal(T(n[0]), T(n[1]), T(n[2]));
-  if (color_array_.enabled && read_element(color_array_, i, c))
+  if (normal_array_.enabled && read_element(normal_array_, i, n, true)) normal(T(n[0]), T(n[1]), T(n[2]));
+  if (color_array_.enabled && read_element(color_array_, i, c, true))
     color({float(c[0]), float(c[1]), float(c[2]), float(c[3])});
-  if (vertex_array_.enabled && read_element(vertex_array_, i, p)) vertex(T(p[0]), T(p[1]), T(p[2]), T(p[3]));
+  if (vertex_array_.enabled && read_element(vertex_array_, i, p, true))
+    vertex(T(p[0]), T(p[1]), T(p[2]), T(p[3]));
   return GLError::NoError;
 }
 
@@ -624,6 +635,7 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   const auto mv = modelview_for_lighting();
   lighting::BatchTraits traits;
   traits.per_vertex_material = per_vertex_material;
+  traits.variations = variations_;
   const auto derived = lighting::derive<A>(lighting_, mv, traits);
   d.key = derived.key;
 

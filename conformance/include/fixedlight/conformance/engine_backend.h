@@ -22,6 +22,7 @@ struct EngineRun {
 
 struct EngineOptions {
   bool keep_draws = false;
+  uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
 };
 
 template <Arithmetic A>

@@ -16,6 +16,12 @@ struct KnownDefect {
   std::string spec;                   // what the GL specification says
   std::string mesa;                   // what Mesa does, and where
   std::vector<std::string> mesa_versions;  // versions measured
+  // The engine's lighting::Variation that reproduces the defect (0: none can): a scene's
+  // difference counts as this defect only if the engine with the variation on matches the
+  // reference.
+  uint32_t variation = 0;
+  std::string variation_name;
+  std::string unreproducible;            // why no variation exists, when none does
 };
 
 const std::vector<KnownDefect>& known_defects();

@@ -64,6 +64,11 @@ inline constexpr Bound kSpecWindowZ{
 inline constexpr Bound kSpecColorAbsolute{
     "vertex colour, spec mode vs reference (absolute)", 2e-5,
     "the reference's float rounding over a lighting sum (8 lights, pow): ~100 ulps at 1.0"};
+// ... plus a relative part: float rounding of the base of a pow is multiplied by the exponent
+// (up to 128: 128 x 6e-8 = 8e-6), and unnormalised normals make colours far above 1.
+inline constexpr Bound kSpecColorRelative{
+    "vertex colour, spec mode vs reference (relative)", 2e-5,
+    "float rounding of pow's base times exponents up to 128; colours far above 1"};
 
 // How many ulps apart two floats are (0 for equal values, including +0/-0); NaN counts as huge.
 double ulp_distance(float a, float b);

@@ -8,6 +8,7 @@
 #include <array>
 #include <cstdint>
 #include <string>
+#include <string_view>
 
 #include "fixedlight/lighting/gl_error.h"
 #include "fixedlight/lighting/state.h"
@@ -82,7 +83,15 @@ enum Variation : uint32_t {
   kMesaVertexWNotDivided = 1u << 2,
   // Mesa's normal matrix is the upper 3x3 of the 4x4 inverse, also for projective modelviews.
   kMesaNormalMatrixFrom4x4 = 1u << 3,
+  // Mesa's glLightf/glLightModelf/glMaterialf accept vector pnames (raster::Machine applies it).
+  kMesaScalarCallsAcceptVectors = 1u << 4,
+  // llvmpipe's pow returns 0 for a zero base, also for a zero exponent.
+  kLlvmpipePowZeroIsZero = 1u << 5,
 };
+
+// The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.
+std::string_view variation_name(uint32_t bit);
+uint32_t variation_from_name(std::string_view name);
 
 template <class T>
 struct DerivedLighting {

@@ -82,6 +82,10 @@ class Machine {
 
   Machine(int window_width, int window_height);
 
+  // lighting::Variation bits: the reference's quirks, for proving known defects (0 normally).
+  void set_variations(uint32_t v) { variations_ = v; }
+  uint32_t variations() const { return variations_; }
+
   // ---- capabilities and raster state
   GLError enable(uint32_t cap, bool on);
   GLError shade_model(uint32_t mode);
@@ -168,7 +172,8 @@ class Machine {
   lighting::ModelviewForLighting<T> modelview_for_lighting();
   Mat4<T> modelview_for_light_calls();
   // Reads element i of a client array as doubles; false when it lies outside the bound data.
-  static bool read_element(const ClientArray& a, int i, double out[4]);
+  // `immediate`: converted as glArrayElement's immediate-mode path does, not as a draw's fetch.
+  static bool read_element(const ClientArray& a, int i, double out[4], bool immediate);
   // Fetches array element i into a pending vertex; false when out of the bound data.
   bool fetch(int i, PendingVertex* v);
   void process(uint32_t mode, const std::vector<PendingVertex>& verts,
@@ -195,6 +200,7 @@ class Machine {
   std::vector<PendingVertex> pending_;
   std::vector<lighting::MaterialPair> pending_materials_;  // current material per vertex
   lighting::MaterialMask pending_material_mask_ = 0;       // set by glMaterial in Begin/End
+  uint32_t variations_ = 0;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;
 };
