@@ -38,3 +38,6 @@ foreach(scene ${fl_corpus_scenes})
     set_tests_properties("conformance: ${scene_name} (${driver})" PROPERTIES LABELS conformance TIMEOUT 300)
   endforeach()
 endforeach()
+
+# Every scene compiled as C against OSMesa, pixel for pixel against the reference and fixedlight render.
+add_subdirectory(tests/compiled_c)
