@@ -15,6 +15,7 @@
 #include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/runner.h"
+#include "fixedlight/lighting/derive.h"
 #include "fixedlight/scenes/parser.h"
 
 namespace fc = fl::conformance;
@@ -92,10 +93,18 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
 }
 
 int run_compare(const std::string& scene_path, const std::string& driver, const std::string& json_path,
-                double time_limit) {
+                double time_limit, const std::vector<std::string>& variations) {
   fc::CompareOptions o;
   o.driver = parse_driver(driver);
   o.time_limit_seconds = time_limit;
+  for (const std::string& v : variations) {
+    const uint32_t bit = fl::lighting::variation_from_name(v);
+    if (bit == 0) {
+      std::cerr << "fixedlight compare: --variation " << v << ": unknown variation\n";
+      return kExitBadInput;
+    }
+    o.variations |= bit;
+  }
   const fc::SceneComparison c = fc::compare_scene(scene_path, o);
   print_comparison(std::cout, c);
   if (!json_path.empty()) {
@@ -170,6 +179,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}));
   compare->add_option("--json", json, "Also write every figure as JSON to this file");
   compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)");
+  std::vector<std::string> variations;
+  compare->add_option("--variation", variations,
+                      "Run the engine with a reference quirk reproduced (see conformance/known_defects.json)");
 
   std::vector<std::string> conform_paths;
   std::string report;
@@ -187,7 +199,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (render->parsed()) return run_render(scene, out, backend, frame);
-  if (compare->parsed()) return run_compare(scene, driver, json, time_limit);
+  if (compare->parsed()) return run_compare(scene, driver, json, time_limit, variations);
   if (conform->parsed()) return run_conform(conform_paths, driver, report, time_limit);
   return kExitBadInput;
 }

@@ -56,6 +56,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   const auto t0 = std::chrono::steady_clock::now();
   EngineOptions eo;
   eo.keep_draws = !ref.color_sums.empty();
+  eo.variations = options.variations;
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, eo);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -67,6 +68,14 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     c.spec_sums = diff_color_sums(options.driver, fl64.draws, ref.color_sums);
   }
   c.error_mismatches = diff_errors(fl32.log.errors, ref.errors);
+  // The rasterizer reproduces llvmpipe's rules; softpipe rasterizes differently, so pixels are
+  // compared against llvmpipe only.
+  const bool compare_pixels = options.driver == Driver::Llvmpipe;
+  if (compare_pixels) {
+    c.pixels = diff_frames(fl32.frames, ref.frames);
+    c.engine_frames = fl32.frames.size();
+    c.reference_frames = ref.frames.size();
+  }
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
 
   std::vector<std::string> problems;
@@ -79,6 +88,15 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     problems.push_back(fmt::format("{} colour sums outside tolerance (spec mode)", c.spec_sums.out_of_tolerance));
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance)
     problems.push_back(fmt::format("{} vertices outside tolerance (spec mode)", c.spec_diff.out_of_tolerance));
+  if (c.engine_frames != c.reference_frames)
+    problems.push_back(fmt::format("the engine rendered {} frames, the reference {}", c.engine_frames, c.reference_frames));
+  for (const PixelDiff& p : c.pixels) {
+    if (p.pass()) continue;
+    problems.push_back(fmt::format("frame {}: {:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
+                                   p.frame, 100.0 * p.identical_share(), p.max_lsb(),
+                                   100.0 * p.depth_identical_share(), p.max_depth_diff));
+    break;
+  }
   if (!c.error_mismatches.empty()) {
     const ErrorMismatch& m = c.error_mismatches.front();
     problems.push_back(fmt::format("{} calls with different GL errors, first {} at {}: engine {}, reference {}",
@@ -91,27 +109,31 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
-  } else if (c.defect && c.defect->variation == 0) {
+  } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
     c.reason = c.defect->id + " (not reproducible by the engine): " + problems.front();
   } else if (c.defect) {
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
+    const KnownDefect::Variation& variation = *c.defect->variation_for(std::string(driver_name(options.driver)));
     EngineOptions with;
     with.keep_draws = eo.keep_draws;
-    with.variations = c.defect->variation;
+    with.variations = variation.bit;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
     const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, quirk.feedback, ref.feedback);
     const bool sums_ok = ref.color_sums.empty() || diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass();
     const bool errors_ok = diff_errors(quirk.log.errors, ref.errors).empty();
-    if (qd.pass() && sums_ok && errors_ok) {
+    bool pixels_ok = !compare_pixels || quirk.frames.size() == ref.frames.size();
+    if (compare_pixels)
+      for (const PixelDiff& p : diff_frames(quirk.frames, ref.frames)) pixels_ok = pixels_ok && p.pass();
+    if (qd.pass() && sums_ok && errors_ok && pixels_ok) {
       c.verdict = Verdict::KnownDefect;
       c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
-                             problems.front(), c.defect->variation_name);
+                             problems.front(), variation.name);
     } else {
       c.verdict = Verdict::Fail;
       c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
-                             problems.front(), c.defect->id, c.defect->variation_name);
+                             problems.front(), c.defect->id, variation.name);
     }
   } else {
     c.verdict = Verdict::Fail;
@@ -230,6 +252,26 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
     print_sums(os, "float", c.float_sums);
     print_sums(os, "spec", c.spec_sums);
   }
+  if (c.driver == Driver::Llvmpipe)
+    os << fmt::format("pixels: {} frames (reference {})\n", c.engine_frames, c.reference_frames);
+  else
+    os << "pixels: not compared (the rasterizer reproduces llvmpipe, not softpipe)\n";
+  for (const PixelDiff& p : c.pixels) {
+    os << fmt::format("  frame {}: {} pixels, {:.4f}% identical, {:.4f}% within 1 LSB, max diff r/g/b/a {}/{}/{}/{}, "
+                      "coverage mismatches {:.4f}%\n",
+                      p.frame, p.pixels, 100.0 * p.identical_share(), 100.0 * p.within_one_share(), p.max_diff[0],
+                      p.max_diff[1], p.max_diff[2], p.max_diff[3], 100.0 * p.coverage_share());
+    if (p.max_lsb() > 0)
+      os << fmt::format("    worst pixel ({}, {}): engine ({}, {}, {}, {}) reference ({}, {}, {}, {})\n", p.worst_x,
+                        p.worst_y, p.worst_engine[0], p.worst_engine[1], p.worst_engine[2], p.worst_engine[3],
+                        p.worst_reference[0], p.worst_reference[1], p.worst_reference[2], p.worst_reference[3]);
+    if (p.has_depth)
+      os << fmt::format("    depth: {:.4f}% identical, max diff {} steps{}\n", 100.0 * p.depth_identical_share(),
+                        p.max_depth_diff,
+                        p.max_depth_diff ? fmt::format(" at ({}, {}): engine {:#08x} reference {:#08x}", p.worst_depth_x,
+                                                       p.worst_depth_y, p.worst_depth_engine, p.worst_depth_reference)
+                                         : std::string());
+  }
   if (c.defect) os << fmt::format("known reference defect listed for this scene: {} ({})\n", c.defect->id, c.defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
@@ -260,6 +302,29 @@ nlohmann::json comparison_json(const SceneComparison& c) {
       j["color_sums"]["float"] = sums_json(c.float_sums);
       j["color_sums"]["spec"] = sums_json(c.spec_sums);
     }
+  }
+  j["engine_frames"] = c.engine_frames;
+  j["reference_frames"] = c.reference_frames;
+  j["pixels"] = nlohmann::json::array();
+  for (const PixelDiff& p : c.pixels) {
+    nlohmann::json f{{"frame", p.frame},
+                     {"pixels", p.pixels},
+                     {"identical", p.identical},
+                     {"within_one_lsb", p.within_one},
+                     {"identical_share", p.identical_share()},
+                     {"max_diff", {p.max_diff[0], p.max_diff[1], p.max_diff[2], p.max_diff[3]}},
+                     {"coverage_mismatches", p.coverage_mismatches},
+                     {"coverage_mismatch_share", p.coverage_share()},
+                     {"worst", {{"x", p.worst_x}, {"y", p.worst_y},
+                                {"engine", {p.worst_engine[0], p.worst_engine[1], p.worst_engine[2], p.worst_engine[3]}},
+                                {"reference", {p.worst_reference[0], p.worst_reference[1], p.worst_reference[2], p.worst_reference[3]}}}},
+                     {"pass", p.pass()}};
+    if (p.has_depth)
+      f["depth"] = {{"identical", p.depth_identical}, {"identical_share", p.depth_identical_share()},
+                    {"max_diff", p.max_depth_diff}, {"worst", {{"x", p.worst_depth_x}, {"y", p.worst_depth_y},
+                                                                {"engine", p.worst_depth_engine},
+                                                                {"reference", p.worst_depth_reference}}}};
+    j["pixels"].push_back(f);
   }
   if (c.defect) j["known_defect"] = c.defect->id;
   return j;

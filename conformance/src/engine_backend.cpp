@@ -48,10 +48,25 @@ float ubyte_color(int64_t u) {
 }  // namespace
 
 template <Arithmetic A>
-EngineBackend<A>::EngineBackend(const scenes::Scene& scene, bool keep_draws)
-    : machine_(scene.window_width, scene.window_height),
-      feedback_(scene.window_height),
-      keep_draws_(keep_draws) {}
+EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions& options)
+    : machine_(scene.window_width, scene.window_height), feedback_(scene.window_height), options_(options) {
+  machine_.set_variations(options.variations);
+  if (options.rasterize) rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
+}
+
+template <Arithmetic A>
+void EngineBackend<A>::flush_pending() {
+  if (!pending_) return;
+  rasterizer_->draw(*pending_, raster::DrawPath::Immediate);
+  pending_.reset();
+}
+
+template <Arithmetic A>
+void EngineBackend<A>::end_frame(int) {
+  if (!rasterizer_) return;
+  flush_pending();
+  frames_.push_back(rasterizer_->framebuffer());
+}
 
 template <Arithmetic A>
 GLError EngineBackend<A>::take_error(bool inside_begin_end) {
@@ -61,11 +76,46 @@ GLError EngineBackend<A>::take_error(bool inside_begin_end) {
   return e;
 }
 
+namespace {
+
+// Whether vbo appends an immediate-mode primitive of `mode` to one of `count` vertices.
+bool mergeable(uint32_t mode, std::size_t count) {
+  switch (mode) {
+    case GL_POINTS: return true;
+    case GL_LINES: return count % 2 == 0;
+    case GL_TRIANGLES: return count % 3 == 0;
+    case GL_QUADS: return count % 4 == 0;
+    default: return false;
+  }
+}
+
 template <Arithmetic A>
-void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d) {
+void append(raster::ProcessedDraw<A>& to, const raster::ProcessedDraw<A>& from) {
+  to.clip.insert(to.clip.end(), from.clip.begin(), from.clip.end());
+  to.lit.insert(to.lit.end(), from.lit.begin(), from.lit.end());
+  to.stream_index.insert(to.stream_index.end(), from.stream_index.begin(), from.stream_index.end());
+}
+
+}  // namespace
+
+template <Arithmetic A>
+void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path) {
   if (!d) return;
   feedback_.draw(*d);
-  if (keep_draws_) draws_.push_back(std::move(*d));
+  if (rasterizer_) {
+    if (path == raster::DrawPath::Immediate && mergeable(d->mode, d->size())) {
+      if (pending_ && pending_->mode == d->mode && mergeable(d->mode, pending_->size())) {
+        append(*pending_, *d);
+      } else {
+        flush_pending();
+        pending_ = *d;
+      }
+    } else {
+      flush_pending();
+      rasterizer_->draw(*d, path);
+    }
+  }
+  if (options_.keep_draws) draws_.push_back(std::move(*d));
 }
 
 template <Arithmetic A>
@@ -76,6 +126,10 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   const auto r = [&](int i) { return c.args[i].real; };
   const auto f = [&](int i) { return static_cast<float>(c.args[i].real); };
   std::optional<raster::ProcessedDraw<A>> drawn_out;
+  raster::DrawPath path = raster::DrawPath::Immediate;
+  // Anything but the next glBegin of the same mode, or a call inside glBegin/glEnd, ends vbo's
+  // merging of immediate-mode primitives.
+  if (pending_ && !m.inside_begin_end() && !(c.fn == Fn::Begin && u(0) == pending_->mode)) flush_pending();
   switch (c.fn) {
     // ---- lighting
     case Fn::Materialf: record(m.material_f(u(0), u(1), f(2))); break;
@@ -83,11 +137,11 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::Materialfv: record(m.material_fv(u(0), u(1), typed<float>(c.args[2], arrays))); break;
     case Fn::Materialiv: record(m.material_iv(u(0), u(1), typed<int32_t>(c.args[2], arrays))); break;
     case Fn::Lightf: record(m.light_f(u(0), u(1), f(2))); break;
-    case Fn::Lighti: record(m.light_f(u(0), u(1), static_cast<float>(n(2)))); break;
+    case Fn::Lighti: record(m.light_i(u(0), u(1), static_cast<int32_t>(n(2)))); break;
     case Fn::Lightfv: record(m.light_fv(u(0), u(1), typed<float>(c.args[2], arrays))); break;
     case Fn::Lightiv: record(m.light_iv(u(0), u(1), typed<int32_t>(c.args[2], arrays))); break;
     case Fn::LightModelf: record(m.light_model_f(u(0), f(1))); break;
-    case Fn::LightModeli: record(m.light_model_f(u(0), static_cast<float>(n(1)))); break;
+    case Fn::LightModeli: record(m.light_model_i(u(0), static_cast<int32_t>(n(1)))); break;
     case Fn::LightModelfv: record(m.light_model_fv(u(0), typed<float>(c.args[1], arrays))); break;
     case Fn::LightModeliv: record(m.light_model_iv(u(0), typed<int32_t>(c.args[1], arrays))); break;
     case Fn::ColorMaterial: record(m.color_material(u(0), u(1))); break;
@@ -102,7 +156,9 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::DepthMask: record(m.depth_mask(n(0) != 0)); break;
     case Fn::Clear: {
       raster::ClearRequest req;
-      record(m.clear(u(0), &req));
+      const GLError e = m.clear(u(0), &req);
+      record(e);
+      if (e == GLError::NoError && rasterizer_) rasterizer_->clear(req, m.raster());
       break;
     }
     case Fn::ClearColor: record(m.clear_color(f(0), f(1), f(2), f(3))); break;
@@ -203,10 +259,12 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::DisableClientState: record(m.client_state(u(0), false)); break;
     case Fn::DrawArrays:
       record(m.draw_arrays(u(0), static_cast<int>(n(1)), static_cast<int>(n(2)), &drawn_out));
+      path = raster::DrawPath::Arrays;
       break;
     case Fn::DrawElements: {
       const Pointer p = pointer(c.args[3], arrays);
       record(m.draw_elements(u(0), static_cast<int>(n(1)), u(2), p.data, p.bytes, &drawn_out));
+      path = raster::DrawPath::Elements;
       break;
     }
     case Fn::ArrayElement: record(m.array_element(static_cast<int>(n(0)))); break;
@@ -218,17 +276,17 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     default:
       break;  // glutSwapBuffers and the window set-up calls change no GL state
   }
-  drawn(drawn_out);
+  drawn(drawn_out, path);
 }
 
 template <Arithmetic A>
 EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options) {
-  EngineBackend<A> backend(scene, options.keep_draws);
-  backend.machine().set_variations(options.variations);
+  EngineBackend<A> backend(scene, options);
   EngineRun<A> run;
   run.log = replay(scene, backend);
   run.feedback = backend.feedback().take();
   run.draws = std::move(backend.draws());
+  run.frames = std::move(backend.frames());
   run.final_state = backend.machine();
   return run;
 }

@@ -24,10 +24,15 @@ const std::vector<KnownDefect>& known_defects() {
       d.spec = j.at("spec").get<std::string>();
       d.mesa = j.at("mesa").get<std::string>();
       d.mesa_versions = j.at("mesa_versions").get<std::vector<std::string>>();
+      // "variation": one name for every driver, or {"llvmpipe": name, "softpipe": name}.
       if (j.contains("variation") && !j.at("variation").is_null()) {
-        d.variation_name = j.at("variation").get<std::string>();
-        d.variation = lighting::variation_from_name(d.variation_name);
-        if (d.variation == 0) throw std::runtime_error("known_defects.json: unknown variation " + d.variation_name);
+        const auto& v = j.at("variation");
+        for (const std::string& driver : d.drivers) {
+          const std::string name = v.is_string() ? v.get<std::string>() : v.at(driver).get<std::string>();
+          const uint32_t bit = lighting::variation_from_name(name);
+          if (bit == 0) throw std::runtime_error("known_defects.json: unknown variation " + name);
+          d.variations[driver] = {bit, name};
+        }
       }
       if (j.contains("unreproducible")) d.unreproducible = j.at("unreproducible").get<std::string>();
       out.push_back(std::move(d));
@@ -35,6 +40,11 @@ const std::vector<KnownDefect>& known_defects() {
     return out;
   }();
   return defects;
+}
+
+const KnownDefect::Variation* KnownDefect::variation_for(const std::string& driver) const {
+  const auto it = variations.find(driver);
+  return it == variations.end() ? nullptr : &it->second;
 }
 
 const KnownDefect* known_defect_for(const std::string& scene, const std::string& driver) {

@@ -48,8 +48,10 @@ std::string_view token_name(raster::FeedbackToken t) {
 
 // Whether one colour channel is inside the policy for this mode and driver.
 bool color_within(Arithmetic mode, Driver driver, double engine, float reference) {
+  // Infinities and NaNs match only themselves (a relative bound would accept anything).
+  if (!std::isfinite(engine) || !std::isfinite(reference))
+    return (std::isnan(engine) && std::isnan(reference)) || engine == double(reference);
   const double d = std::fabs(engine - double(reference));
-  if (std::isnan(d)) return std::isnan(engine) && std::isnan(reference);
   if (mode == Arithmetic::Spec)
     return d <= kSpecColorAbsolute.value + kSpecColorRelative.value * std::fabs(double(reference));
   if (driver == Driver::Softpipe) return ulp_distance(float(engine), reference) <= kColorUlpsSoftpipe.value;
@@ -91,6 +93,17 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       p.engine.secondary = cast4<double>(e.v[k].secondary);
       p.engine.source = e.v[k].source;
       p.engine.color_stale = e.v[k].color_stale;
+      if (e.v[k].face_ambiguous) {
+        // Either face's colour is right for a winding below float resolution: compare the
+        // nearer one.
+        const Vec4d other = cast4<double>(e.v[k].other_face_color);
+        double d_own = 0, d_other = 0;
+        for (int c = 0; c < 4; ++c) {
+          d_own = std::max(d_own, std::fabs(p.engine.color[c] - double(r.v[k].color[c])));
+          d_other = std::max(d_other, std::fabs(other[c] - double(r.v[k].color[c])));
+        }
+        if (d_other < d_own) p.engine.color = other;
+      }
       p.reference = r.v[k];
       ++diff.vertices;
       bool bad = false;

@@ -83,6 +83,9 @@ constexpr VariationName kVariationNames[] = {
     {kMesaNormalMatrixFrom4x4, "mesa-normal-matrix-4x4"},
     {kMesaScalarCallsAcceptVectors, "mesa-scalar-calls-accept-vectors"},
     {kLlvmpipePowZeroIsZero, "llvmpipe-pow-zero-is-zero"},
+    {kMesaInvalidStrideSetsPointer, "mesa-invalid-stride-sets-pointer"},
+    {kMesaSignedArrayNormalization, "mesa-signed-array-normalization"},
+    {kLlvmpipeSignedArrayNormalization, "llvmpipe-signed-array-normalization"},
 };
 }  // namespace
 

@@ -34,9 +34,14 @@ ViewportTransform<Scalar<A>> viewport_transform(const RasterState& r, int frameb
 }
 
 template <class T>
-Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp) {
-  // draw_cliptest_tmp.h / draw_pipe_clip.c interp: w = 1/w; x * w * scale + translate (unfused).
+Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bool fused) {
   const T oow = T(1) / clip.w;
+  if (fused) {
+    // draw_llvm.c generate_viewport: fmuladd(x * (1/w), scale, translate).
+    return {std::fma(clip.x * oow, vp.scale.x, vp.translate.x), std::fma(clip.y * oow, vp.scale.y, vp.translate.y),
+            std::fma(clip.z * oow, vp.scale.z, vp.translate.z), oow};
+  }
+  // draw_cliptest_tmp.h / draw_pipe_clip.c interp: w = 1/w; x * w * scale + translate.
   return {clip.x * oow * vp.scale.x + vp.translate.x, clip.y * oow * vp.scale.y + vp.translate.y,
           clip.z * oow * vp.scale.z + vp.translate.z, oow};
 }
@@ -124,7 +129,7 @@ void copy_flat(PostVertex<T>& dst, const PostVertex<T>& src) {
 
 template <Arithmetic A>
 std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int framebuffer_height,
-                                                 bool clamp_colors) {
+                                                 bool clamp_colors, bool fused_viewport) {
   using T = Scalar<A>;
   const auto vp = viewport_transform<A>(d.raster, framebuffer_height);
   const DenormalsAreZero fp_env(A == Arithmetic::Float);
@@ -133,7 +138,7 @@ std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int 
     PostVertex<T>& v = out[i];
     v.clip = d.clip[i];
     v.clipmask = clip_mask(v.clip);
-    if (v.clipmask == 0) v.window = window_from_clip(v.clip, vp);
+    if (v.clipmask == 0) v.window = window_from_clip(v.clip, vp, fused_viewport);
     for (int f = 0; f < 2; ++f) {
       v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
       v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
@@ -355,20 +360,20 @@ T triangle_det(const PostVertex<T>& a, const PostVertex<T>& b, const PostVertex<
 }
 
 template ViewportTransform<float> viewport_transform<Arithmetic::Float>(const RasterState&, int);
-template std::vector<PostVertex<float>> post_vertices<Arithmetic::Float>(const ProcessedDraw<Arithmetic::Float>&, int, bool);
+template std::vector<PostVertex<float>> post_vertices<Arithmetic::Float>(const ProcessedDraw<Arithmetic::Float>&, int, bool, bool);
 template std::vector<Primitive> clip_triangle<Arithmetic::Float>(std::vector<PostVertex<float>>&, const Primitive&,
                                                    const ViewportTransform<float>&, bool);
 template bool clip_line<Arithmetic::Float>(std::vector<PostVertex<float>>&, Primitive&, const ViewportTransform<float>&,
                              bool);
 template ViewportTransform<double> viewport_transform<Arithmetic::Spec>(const RasterState&, int);
-template std::vector<PostVertex<double>> post_vertices<Arithmetic::Spec>(const ProcessedDraw<Arithmetic::Spec>&, int, bool);
+template std::vector<PostVertex<double>> post_vertices<Arithmetic::Spec>(const ProcessedDraw<Arithmetic::Spec>&, int, bool, bool);
 template std::vector<Primitive> clip_triangle<Arithmetic::Spec>(std::vector<PostVertex<double>>&, const Primitive&,
                                                    const ViewportTransform<double>&, bool);
 template bool clip_line<Arithmetic::Spec>(std::vector<PostVertex<double>>&, Primitive&, const ViewportTransform<double>&,
                              bool);
 
-template Vec4<float> window_from_clip<float>(const Vec4<float>&, const ViewportTransform<float>&);
-template Vec4<double> window_from_clip<double>(const Vec4<double>&, const ViewportTransform<double>&);
+template Vec4<float> window_from_clip<float>(const Vec4<float>&, const ViewportTransform<float>&, bool);
+template Vec4<double> window_from_clip<double>(const Vec4<double>&, const ViewportTransform<double>&, bool);
 template float triangle_det<float>(const PostVertex<float>&, const PostVertex<float>&, const PostVertex<float>&);
 template double triangle_det<double>(const PostVertex<double>&, const PostVertex<double>&, const PostVertex<double>&);
 

@@ -16,12 +16,21 @@ namespace {
 // The winding of a triangle as the stages after clipping see it. The float mode uses Mesa's
 // determinant as it is. The spec mode computes it in double, which resolves areas the
 // reference's float window coordinates cannot (freeglut's cone apex: two vertices equal in
-// float, 1e-7 pixel apart in double); below float resolution the winding is not a fact of the
-// scene, so the spec mode calls it zero, as the reference does.
+// float, 1e-7 pixel apart in double) and misses areas rounding creates (the teapot's slivers).
+// Below float resolution the winding is not a fact of the scene: the spec mode then decides as
+// float window coordinates would, and says the decision is ambiguous so that the diff accepts
+// either face's colour.
+template <class T>
+struct Winding {
+  T det = 0;
+  bool ambiguous = false;
+};
+
 template <Arithmetic A>
-Scalar<A> resolved_det(const PostVertex<Scalar<A>>& a, const PostVertex<Scalar<A>>& b, const PostVertex<Scalar<A>>& c) {
+Winding<Scalar<A>> winding(const PostVertex<Scalar<A>>& a, const PostVertex<Scalar<A>>& b,
+                           const PostVertex<Scalar<A>>& c) {
   using T = Scalar<A>;
-  const T det = triangle_det(a, b, c);
+  Winding<T> w{triangle_det(a, b, c), false};
   if constexpr (A == Arithmetic::Spec) {
     const T ex = a.window.x - c.window.x, ey = a.window.y - c.window.y;
     const T fx = b.window.x - c.window.x, fy = b.window.y - c.window.y;
@@ -31,9 +40,15 @@ Scalar<A> resolved_det(const PostVertex<Scalar<A>>& a, const PostVertex<Scalar<A
     for (const auto* v : {&a, &b, &c}) extent = std::max({extent, std::fabs(v->window.x), std::fabs(v->window.y)});
     const T delta = extent * T(1.0 / (1 << 22));  // two float ulps of the largest coordinate
     const T sensitivity = 2 * delta * (std::fabs(ex) + std::fabs(ey) + std::fabs(fx) + std::fabs(fy));
-    if (std::fabs(det) <= sensitivity) return T(0);
+    if (std::fabs(w.det) <= sensitivity) {
+      // The float determinant of the float positions (draw_pipe_cull.c's arithmetic).
+      const float fex = float(a.window.x) - float(c.window.x), fey = float(a.window.y) - float(c.window.y);
+      const float ffx = float(b.window.x) - float(c.window.x), ffy = float(b.window.y) - float(c.window.y);
+      w.det = T(fex * ffy - fey * ffx);
+      w.ambiguous = true;
+    }
   }
-  return det;
+  return w;
 }
 
 }  // namespace
@@ -47,7 +62,7 @@ void FeedbackEmitter<A>::pass_through(float value) {
 }
 
 template <Arithmetic A>
-void FeedbackEmitter<A>::emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v) const {
+void FeedbackEmitter<A>::emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v, const Vec4<T>* other) const {
   FeedbackVertex<T>& out = item.v[item.count++];
   // st_cb_feedback.c feedback_vertex: y = height - y for the top-down winsys buffer.
   out.window = {v.window.x, T(framebuffer_height_) - v.window.y, v.window.z};
@@ -55,6 +70,10 @@ void FeedbackEmitter<A>::emit_vertex(FeedbackItem<T>& item, const PostVertex<T>&
   out.secondary = v.secondary[0];
   out.source = v.source;
   out.color_stale = v.color_stale;
+  if (other) {
+    out.face_ambiguous = true;
+    out.other_face_color = *other;
+  }
 }
 
 template <Arithmetic A>
@@ -104,7 +123,15 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
     }
     for (const Primitive& t : clip_triangle<A>(verts, prim, vp, flat)) {
       PostVertex<T> v[3] = {verts[t.v[0]], verts[t.v[1]], verts[t.v[2]]};
-      const T det = resolved_det<A>(v[0], v[1], v[2]);
+      const Winding<T> wind = winding<A>(v[0], v[1], v[2]);
+      const T det = wind.det;
+      // With two-sided lighting an ambiguous winding leaves either face's colour acceptable.
+      Vec4<T> other[3];
+      const bool alt = wind.ambiguous && r.two_side;
+      if (alt) {
+        const bool back = det * (front_ccw ? T(-1) : T(1)) < T(0);
+        for (int k = 0; k < 3; ++k) other[k] = back ? v[k].color[0] : v[k].color[1];
+      }
       if (r.cull) {
         // det < 0 winds counter-clockwise in GL's window frame; det == 0 counts as back.
         const bool front = det != T(0) && ((det < T(0)) == front_ccw);
@@ -130,7 +157,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
         FeedbackItem<T> item;
         item.token = FeedbackToken::Polygon;
         item.draw_index = d.draw_index;
-        for (const auto& x : v) emit_vertex(item, x);
+        for (int k = 0; k < 3; ++k) emit_vertex(item, v[k], alt ? &other[k] : nullptr);
         items_.push_back(item);
         continue;
       }

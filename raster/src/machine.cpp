@@ -196,6 +196,27 @@ GLError Machine<A>::light_f(uint32_t light, uint32_t pname, float param) {
 }
 
 template <Arithmetic A>
+GLError Machine<A>::light_i(uint32_t light, uint32_t pname, int32_t param) {
+  if (variations_ & lighting::kMesaScalarCallsAcceptVectors) {
+    // Mesa's glLighti passes (param, 0, 0, 0) to glLightiv, colours mapped as integers.
+    if (in_begin_end_) return GLError::InvalidOperation;
+    const int32_t v[4] = {param, 0, 0, 0};
+    return light_iv(light, pname, v);
+  }
+  return light_f(light, pname, static_cast<float>(param));
+}
+
+template <Arithmetic A>
+GLError Machine<A>::light_model_i(uint32_t pname, int32_t param) {
+  if (variations_ & lighting::kMesaScalarCallsAcceptVectors) {
+    if (in_begin_end_) return GLError::InvalidOperation;
+    const int32_t v[4] = {param, 0, 0, 0};
+    return light_model_iv(pname, v);
+  }
+  return light_model_f(pname, static_cast<float>(param));
+}
+
+template <Arithmetic A>
 GLError Machine<A>::light_model_f(uint32_t pname, float param) {
   if (in_begin_end_) return GLError::InvalidOperation;
   if (lighting::light_model_param_count(pname) != 1 && !(variations_ & lighting::kMesaScalarCallsAcceptVectors))
@@ -450,36 +471,40 @@ void Machine<A>::track_current_color() {
 // ---- client arrays -------------------------------------------------------------------------
 
 template <Arithmetic A>
+GLError Machine<A>::set_pointer(ClientArray& a, int size, uint32_t type, int stride, const std::byte* data,
+                                std::size_t bytes, bool type_legal, bool size_legal, bool normalized) {
+  if (in_begin_end_) return GLError::InvalidOperation;
+  // GL 2.1 2.8: a negative stride is GL_INVALID_VALUE, an illegal type GL_INVALID_ENUM, an illegal
+  // size GL_INVALID_VALUE; a call that errs changes nothing. Mesa checks in that order and keeps
+  // the first error; it sets the pointer anyway when only the stride is wrong (varray.c
+  // validate_array_and_format ignores validate_array's verdict), a known reference defect.
+  GLError e = stride < 0 ? GLError::InvalidValue : GLError::NoError;
+  const GLError format = !type_legal ? GLError::InvalidEnum : (!size_legal ? GLError::InvalidValue : GLError::NoError);
+  if (e == GLError::NoError) e = format;
+  const bool apply = format == GLError::NoError &&
+                     (stride >= 0 || (variations_ & lighting::kMesaInvalidStrideSetsPointer));
+  if (apply) a = {a.enabled, size, type, stride, data, bytes, normalized};
+  return e;
+}
+
+template <Arithmetic A>
 GLError Machine<A>::vertex_pointer(int size, uint32_t type, int stride, const std::byte* data,
                                    std::size_t bytes) {
-  if (in_begin_end_) return GLError::InvalidOperation;
-  if (size < 2 || size > 4) return GLError::InvalidValue;
-  if (type != GL_SHORT && type != GL_INT && type != GL_FLOAT && type != GL_DOUBLE)
-    return GLError::InvalidEnum;
-  if (stride < 0) return GLError::InvalidValue;
-  vertex_array_ = {vertex_array_.enabled, size, type, stride, data, bytes};
-  return GLError::NoError;
+  const bool type_ok = type == GL_SHORT || type == GL_INT || type == GL_FLOAT || type == GL_DOUBLE;
+  return set_pointer(vertex_array_, size, type, stride, data, bytes, type_ok, size >= 2 && size <= 4, false);
 }
 
 template <Arithmetic A>
 GLError Machine<A>::normal_pointer(uint32_t type, int stride, const std::byte* data, std::size_t bytes) {
-  if (in_begin_end_) return GLError::InvalidOperation;
-  if (type != GL_BYTE && type != GL_SHORT && type != GL_INT && type != GL_FLOAT && type != GL_DOUBLE)
-    return GLError::InvalidEnum;
-  if (stride < 0) return GLError::InvalidValue;
-  normal_array_ = {normal_array_.enabled, 3, type, stride, data, bytes};
-  return GLError::NoError;
+  const bool type_ok = type == GL_BYTE || type == GL_SHORT || type == GL_INT || type == GL_FLOAT || type == GL_DOUBLE;
+  return set_pointer(normal_array_, 3, type, stride, data, bytes, type_ok, true, true);
 }
 
 template <Arithmetic A>
 GLError Machine<A>::color_pointer(int size, uint32_t type, int stride, const std::byte* data,
                                   std::size_t bytes) {
-  if (in_begin_end_) return GLError::InvalidOperation;
-  if (size < 3 || size > 4) return GLError::InvalidValue;
-  if (type_size(type) == 0) return GLError::InvalidEnum;
-  if (stride < 0) return GLError::InvalidValue;
-  color_array_ = {color_array_.enabled, size, type, stride, data, bytes};
-  return GLError::NoError;
+  return set_pointer(color_array_, size, type, stride, data, bytes, type_size(type) != 0, size >= 3 && size <= 4,
+                     true);
 }
 
 template <Arithmetic A>
@@ -493,35 +518,87 @@ GLError Machine<A>::client_state(uint32_t array, bool on) {
   }
 }
 
+namespace {
+
+// GL 2.1 table 2.9: an unsigned integer component c of b bits maps to c / (2^b - 1), a signed
+// one to (2c + 1) / (2^b - 1). In the float mode with Mesa's arithmetic: glArrayElement goes
+// through the immediate-mode calls (macros.h UBYTE_TO_FLOAT, BYTE_TO_FLOAT, ...), draws through
+// the vertex fetch (u_format: c * (1 / (2^b - 1)), and for signed formats c * (1 / (2^(b-1) - 1)),
+// GL 4.2's rule, which is a known reference defect).
+template <class T>
+double normalize_component(uint32_t type, const std::byte* p, bool immediate, bool mesa_signed_rule,
+                           bool clamp_signed) {
+  const auto f = [](auto v) { return static_cast<float>(v); };
+  const auto lower = [&](float v) { return (clamp_signed && v < -1.0f) ? -1.0f : v; };
+  if constexpr (std::is_same_v<T, float>) {
+    switch (type) {
+      case GL_UNSIGNED_BYTE: {
+        const uint8_t u = read_scalar<uint8_t>(p);
+        return immediate ? f(u) / 255.0f : f(u) * (1.0f / 255.0f);
+      }
+      case GL_UNSIGNED_SHORT: return f(read_scalar<uint16_t>(p)) * (1.0f / 65535.0f);
+      case GL_UNSIGNED_INT: {
+        const uint32_t u = read_scalar<uint32_t>(p);
+        return immediate ? f(double(u) * (1.0f / 4294967295.0)) : f(double(u) * (1.0 / 4294967295.0));
+      }
+      case GL_BYTE: {
+        const int8_t b = read_scalar<int8_t>(p);
+        if (!immediate && mesa_signed_rule) return lower(f(b) * (1.0f / 127.0f));
+        return (2.0f * f(b) + 1.0f) * (1.0f / 255.0f);
+      }
+      case GL_SHORT: {
+        const int16_t s = read_scalar<int16_t>(p);
+        if (!immediate && mesa_signed_rule) return lower(f(s) * (1.0f / 32767.0f));
+        return (2.0f * f(s) + 1.0f) * (1.0f / 65535.0f);
+      }
+      case GL_INT: {
+        const int32_t i = read_scalar<int32_t>(p);
+        if (!immediate && mesa_signed_rule) return lower(f(double(i) * (1.0 / 2147483647.0)));
+        return f(double(2.0f * f(i) + 1.0f) * (1.0f / 4294967294.0));
+      }
+      default: return 0.0;
+    }
+  } else {
+    switch (type) {
+      case GL_UNSIGNED_BYTE: return read_scalar<uint8_t>(p) / 255.0;
+      case GL_UNSIGNED_SHORT: return read_scalar<uint16_t>(p) / 65535.0;
+      case GL_UNSIGNED_INT: return read_scalar<uint32_t>(p) / 4294967295.0;
+      case GL_BYTE: return (2.0 * read_scalar<int8_t>(p) + 1.0) / 255.0;
+      case GL_SHORT: return (2.0 * read_scalar<int16_t>(p) + 1.0) / 65535.0;
+      case GL_INT: return (2.0 * read_scalar<int32_t>(p) + 1.0) / 4294967295.0;
+      default: return 0.0;
+    }
+  }
+}
+
+}  // namespace
+
 template <Arithmetic A>
-bool Machine<A>::read_element(const ClientArray& a, int i, double out[4], bool immediate) {
-  // Floats as given; doubles rounded to float by Mesa's vertex fetch. Unsigned bytes: a draw
-  // call's fetch normalises as gallium does (u_math.h ubyte_to_float: ub * (1/255)), while
-  // glArrayElement replays the element through the immediate-mode attribute calls
-  // (api_arrayelt.c), whose UBYTE_TO_FLOAT is ub / 255 -- 1 ulp apart for many values.
+bool Machine<A>::read_element(const ClientArray& a, int i, double out[4], bool immediate) const {
+  // Floats as given; doubles rounded to float by Mesa's vertex fetch; integers converted to float
+  // (positions) or normalised (normals, colours) as normalize_component says.
   const std::size_t comp = type_size(a.type);
-  const std::size_t stride = a.stride ? static_cast<std::size_t>(a.stride) : comp * a.size;
-  if (i < 0 || a.data == nullptr) return false;
-  const std::size_t offset = static_cast<std::size_t>(i) * stride;
-  if (offset + comp * a.size > a.bytes) return false;
+  if (i < 0 || a.data == nullptr || comp == 0) return false;
+  const int64_t stride = a.stride ? int64_t(a.stride) : int64_t(comp * a.size);
+  const int64_t offset = int64_t(i) * stride;
+  if (offset < 0 || std::size_t(offset) + comp * a.size > a.bytes) return false;
   const std::byte* p = a.data + offset;
+  const bool llvmpipe_signed = (variations_ & lighting::kLlvmpipeSignedArrayNormalization) != 0;
+  const bool mesa_signed = llvmpipe_signed || (variations_ & lighting::kMesaSignedArrayNormalization) != 0;
   for (int c = 0; c < a.size; ++c, p += comp) {
     switch (a.type) {
       case GL_FLOAT: out[c] = read_scalar<float>(p); break;
       case GL_DOUBLE:
         out[c] = (A == Arithmetic::Float) ? double(float(read_scalar<double>(p))) : read_scalar<double>(p);
         break;
-      case GL_UNSIGNED_BYTE: {
-        const uint8_t u = read_scalar<uint8_t>(p);
-        if constexpr (A == Arithmetic::Float)
-          out[c] = immediate ? double(float(u) / 255.0f) : double(float(u) * (1.0f / 255.0f));
-        else
-          out[c] = u / 255.0;
+      default:
+        if (a.normalized) {
+          out[c] = normalize_component<T>(a.type, p, immediate, mesa_signed, llvmpipe_signed);
+        } else {
+          const double v = a.type == GL_SHORT ? double(read_scalar<int16_t>(p)) : double(read_scalar<int32_t>(p));
+          out[c] = (A == Arithmetic::Float) ? double(float(v)) : v;
+        }
         break;
-      }
-      case GL_SHORT: out[c] = read_scalar<int16_t>(p); break;
-      case GL_INT: out[c] = read_scalar<int32_t>(p); break;
-      default: return false;  // the parser accepts no other array types
     }
   }
   return true;

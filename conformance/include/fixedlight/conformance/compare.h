@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "fixedlight/conformance/known_defects.h"
+#include "fixedlight/conformance/pixel_diff.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/vertex_diff.h"
 
@@ -18,6 +19,9 @@ namespace fl::conformance {
 struct CompareOptions {
   Driver driver = Driver::Llvmpipe;
   double time_limit_seconds = 120.0;
+  // lighting::Variation bits for the engine: to explore how a reference quirk explains a
+  // difference (`fixedlight compare --variation NAME`); never set by the conformance runner.
+  uint32_t variations = 0;
 };
 
 enum class Verdict { Pass, Fail, KnownDefect, Error };
@@ -34,6 +38,8 @@ struct SceneComparison {
   double reference_seconds = 0.0, engine_seconds = 0.0;
   VertexDiff float_diff, spec_diff;
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
+  std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
+  std::size_t engine_frames = 0, reference_frames = 0;
   std::size_t calls_with_errors = 0;         // in the reference
   std::vector<ErrorMismatch> error_mismatches;
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one

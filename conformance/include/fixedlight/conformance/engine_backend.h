@@ -8,6 +8,7 @@
 #include "fixedlight/conformance/replay.h"
 #include "fixedlight/raster/feedback.h"
 #include "fixedlight/raster/machine.h"
+#include "fixedlight/raster/rasterizer.h"
 
 namespace fl::conformance {
 
@@ -17,11 +18,13 @@ struct EngineRun {
   ReplayLog log;
   std::vector<raster::FeedbackItem<T>> feedback;
   std::vector<raster::ProcessedDraw<A>> draws;  // kept when asked (term attribution, reports)
+  std::vector<raster::Framebuffer> frames;      // one per frame end, when rasterizing
   raster::Machine<A> final_state{1, 1};
 };
 
 struct EngineOptions {
   bool keep_draws = false;
+  bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
 };
 
@@ -32,27 +35,34 @@ template <Arithmetic A>
 class EngineBackend : public Backend {
  public:
   using T = Scalar<A>;
-  EngineBackend(const scenes::Scene& scene, bool keep_draws);
+  EngineBackend(const scenes::Scene& scene, const EngineOptions& options);
   void call(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays) override;
   GLError take_error(bool inside_begin_end) override;
   void pass_through(uint32_t marker) override { feedback_.pass_through(float(marker)); }
   void texcoord_array(const float*, bool) override {}  // texturing is not modelled
-  void end_frame(int) override {}
+  void end_frame(int) override;
 
   raster::Machine<A>& machine() { return machine_; }
   raster::FeedbackEmitter<A>& feedback() { return feedback_; }
   std::vector<raster::ProcessedDraw<A>>& draws() { return draws_; }
+  std::vector<raster::Framebuffer>& frames() { return frames_; }
 
  private:
   void record(GLError e) {
     if (error_ == GLError::NoError) error_ = e;  // GL keeps the first error until glGetError
   }
-  void drawn(std::optional<raster::ProcessedDraw<A>>& d);
+  void drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path);
+  void flush_pending();
 
   raster::Machine<A> machine_;
   raster::FeedbackEmitter<A> feedback_;
-  bool keep_draws_;
+  EngineOptions options_;
+  std::optional<raster::Rasterizer<A>> rasterizer_;
+  // Consecutive glBegin/glEnd primitives of a mergeable mode reach the reference's rasterizer as
+  // one draw (vbo_exec_api.c try_vbo_merge); that changes how llvmpipe batches and splits them.
+  std::optional<raster::ProcessedDraw<A>> pending_;
   std::vector<raster::ProcessedDraw<A>> draws_;
+  std::vector<raster::Framebuffer> frames_;
   GLError error_ = GLError::NoError;
 };
 

@@ -3,6 +3,7 @@
 // into the library.
 #pragma once
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -16,12 +17,16 @@ struct KnownDefect {
   std::string spec;                   // what the GL specification says
   std::string mesa;                   // what Mesa does, and where
   std::vector<std::string> mesa_versions;  // versions measured
-  // The engine's lighting::Variation that reproduces the defect (0: none can): a scene's
-  // difference counts as this defect only if the engine with the variation on matches the
-  // reference.
-  uint32_t variation = 0;
-  std::string variation_name;
-  std::string unreproducible;            // why no variation exists, when none does
+  // The engine's lighting::Variation that reproduces the defect under each driver (none: no
+  // variation can): a scene's difference counts as this defect only if the engine with the
+  // variation on matches the reference.
+  struct Variation {
+    uint32_t bit = 0;
+    std::string name;
+  };
+  std::map<std::string, Variation> variations;  // by driver name
+  std::string unreproducible;                   // why no variation exists, when none does
+  const Variation* variation_for(const std::string& driver) const;
 };
 
 const std::vector<KnownDefect>& known_defects();

@@ -70,6 +70,25 @@ inline constexpr Bound kSpecColorRelative{
     "vertex colour, spec mode vs reference (relative)", 2e-5,
     "float rounding of pow's base times exponents up to 128; colours far above 1"};
 
+// ---- pixels: the engine's rasterizer against llvmpipe ----------------------------------------
+
+// The rasterizer follows llvmpipe's rules exactly (snapping, fill rule, plane equations, FMA
+// evaluation, rounding), but its lit vertex colours are softpipe's (llvmpipe's pow and dot-product
+// order differ by a few ulps); a colour a few ulps from a rounding boundary of the 8-bit
+// conversion can land on the other side. The share of such pixels is tiny and each is 1 LSB off.
+inline constexpr Bound kPixelIdenticalShare{
+    "pixels bit-identical to llvmpipe (share of compared pixels)", 0.9999,
+    "vertex colours a few ulps apart cross an 8-bit rounding boundary only rarely"};
+inline constexpr Bound kPixelMaxLsb{
+    "largest difference of any pixel channel from llvmpipe (LSB)", 1.0,
+    "a few ulps of colour can move the rounded byte by one step, never more"};
+inline constexpr Bound kDepthIdenticalShare{
+    "depth values identical to llvmpipe (share of compared pixels)", 0.9999,
+    "the depth plane is the reference's own (same float operations and rounding)"};
+inline constexpr Bound kDepthMaxSteps{
+    "largest depth difference from llvmpipe (24-bit steps)", 1.0,
+    "a window z an ulp apart may round to the neighbouring depth step"};
+
 // How many ulps apart two floats are (0 for equal values, including +0/-0); NaN counts as huge.
 double ulp_distance(float a, float b);
 

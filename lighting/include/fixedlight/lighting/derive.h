@@ -87,6 +87,12 @@ enum Variation : uint32_t {
   kMesaScalarCallsAcceptVectors = 1u << 4,
   // llvmpipe's pow returns 0 for a zero base, also for a zero exponent.
   kLlvmpipePowZeroIsZero = 1u << 5,
+  // Mesa's glVertexPointer & co. set the pointer even when they reject a negative stride.
+  kMesaInvalidStrideSetsPointer = 1u << 6,
+  // Mesa's vertex fetch normalises signed integer arrays by c / (2^(b-1) - 1), GL 4.2's rule.
+  kMesaSignedArrayNormalization = 1u << 7,
+  // llvmpipe's vertex fetch does the same and then clamps to -1 (GL 4.2's rule exactly).
+  kLlvmpipeSignedArrayNormalization = 1u << 8,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.

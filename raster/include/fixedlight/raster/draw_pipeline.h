@@ -52,15 +52,17 @@ struct ViewportTransform {
 template <Arithmetic A>
 ViewportTransform<Scalar<A>> viewport_transform(const RasterState& r, int framebuffer_height);
 
-// Clip coordinates to the window frame: oow = 1/w; x*oow*scale + translate (unfused).
+// Clip coordinates to the window frame: oow = 1/w; x*oow*scale + translate, unfused (the C code
+// of the draw module, and vertices made by clipping) or fused (llvmpipe's JIT on an FMA CPU).
 template <class T>
-Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp);
+Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bool fused = false);
 
 // Builds the post-vertex list of a draw. `clamp_colors` applies GL's vertex colour clamp (the
 // rendering default); the feedback pass runs unclamped (glClampColor(GL_CLAMP_VERTEX_COLOR, FALSE)).
+// `fused_viewport` gives the original vertices llvmpipe's fused viewport multiply-add.
 template <Arithmetic A>
 std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int framebuffer_height,
-                                                 bool clamp_colors);
+                                                 bool clamp_colors, bool fused_viewport = false);
 
 // Splits a GL primitive of `count` vertices into points, lines and triangles in the order and
 // with the vertex order Mesa's decomposition uses with the last-vertex provoking convention.

@@ -25,6 +25,10 @@ struct FeedbackVertex {
   Vec4<T> secondary{};       // the face-selected secondary colour (feedback itself omits it)
   int64_t source = -1;       // stream index of the vertex, -1 for a vertex made by clipping
   bool color_stale = false;  // the reference's colour for this vertex is undefined (see clip)
+  // The spec mode could not resolve the triangle's winding (below float resolution): the other
+  // face's colour is as right as `color`.
+  bool face_ambiguous = false;
+  Vec4<T> other_face_color{};
 };
 
 template <class T>
@@ -49,7 +53,7 @@ class FeedbackEmitter {
   std::vector<FeedbackItem<T>> take() { return std::move(items_); }
 
  private:
-  void emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v) const;
+  void emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v, const Vec4<T>* other_face = nullptr) const;
   int framebuffer_height_;
   bool reset_pending_ = false;
   std::vector<FeedbackItem<T>> items_;

@@ -51,6 +51,7 @@ struct ClientArray {
   int stride = 0;          // 0 means tightly packed
   const std::byte* data = nullptr;
   std::size_t bytes = 0;   // bytes available from data (bounds are checked on every fetch)
+  bool normalized = false; // integer components map to [0, 1] / [-1, 1] (normals, colours)
 };
 
 // What glClear asks of the framebuffer.
@@ -106,7 +107,9 @@ class Machine {
   // glLightf/glLighti, glLightModelf/i, glMaterialf/i take only single-valued pnames (GL 2.1
   // 2.14.2; Mesa accepts any pname and pads the value with zeros or stack garbage).
   GLError light_f(uint32_t light, uint32_t pname, float param);
+  GLError light_i(uint32_t light, uint32_t pname, int32_t param);
   GLError light_model_f(uint32_t pname, float param);
+  GLError light_model_i(uint32_t pname, int32_t param);
   GLError material_f(uint32_t face, uint32_t pname, float param);
   GLError light_fv(uint32_t light, uint32_t pname, std::span<const float> params);
   GLError light_iv(uint32_t light, uint32_t pname, std::span<const int32_t> params);
@@ -173,7 +176,9 @@ class Machine {
   Mat4<T> modelview_for_light_calls();
   // Reads element i of a client array as doubles; false when it lies outside the bound data.
   // `immediate`: converted as glArrayElement's immediate-mode path does, not as a draw's fetch.
-  static bool read_element(const ClientArray& a, int i, double out[4], bool immediate);
+  bool read_element(const ClientArray& a, int i, double out[4], bool immediate) const;
+  GLError set_pointer(ClientArray& a, int size, uint32_t type, int stride, const std::byte* data,
+                      std::size_t bytes, bool type_legal, bool size_legal, bool normalized);
   // Fetches array element i into a pending vertex; false when out of the bound data.
   bool fetch(int i, PendingVertex* v);
   void process(uint32_t mode, const std::vector<PendingVertex>& verts,

@@ -1,0 +1,41 @@
+// The pixel-by-pixel diff of every frame: colour and depth, engine against the reference.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fixedlight/conformance/reference.h"
+#include "fixedlight/raster/rasterizer.h"
+
+namespace fl::conformance {
+
+struct PixelDiff {
+  int frame = 0;
+  int width = 0, height = 0;
+  uint64_t pixels = 0;               // compared
+  uint64_t identical = 0;            // all four channels equal
+  uint64_t within_one = 0;           // every channel within 1 LSB (identical ones included)
+  int max_diff[4] = {0, 0, 0, 0};    // per channel, LSB
+  uint64_t coverage_mismatches = 0;  // differing pixels drawn by one backend only
+  // The worst pixel (largest channel difference), in GL window coordinates (y up).
+  int worst_x = -1, worst_y = -1;
+  uint8_t worst_engine[4] = {0, 0, 0, 0}, worst_reference[4] = {0, 0, 0, 0};
+  // Depth (when both have a depth buffer).
+  bool has_depth = false;
+  uint64_t depth_identical = 0;
+  uint32_t max_depth_diff = 0;
+  int worst_depth_x = -1, worst_depth_y = -1;
+  uint32_t worst_depth_engine = 0, worst_depth_reference = 0;
+
+  double identical_share() const { return pixels ? double(identical) / double(pixels) : 1.0; }
+  double within_one_share() const { return pixels ? double(within_one) / double(pixels) : 1.0; }
+  double coverage_share() const { return pixels ? double(coverage_mismatches) / double(pixels) : 0.0; }
+  double depth_identical_share() const { return (has_depth && pixels) ? double(depth_identical) / double(pixels) : 1.0; }
+  int max_lsb() const { return std::max(std::max(max_diff[0], max_diff[1]), std::max(max_diff[2], max_diff[3])); }
+  bool pass() const;
+};
+
+// Frame by frame; a differing frame count is reported by the caller.
+std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engine, const std::vector<Frame>& reference);
+
+}  // namespace fl::conformance

@@ -1,0 +1,45 @@
+// The rasterization rules in one place: sub-pixel precision, pixel centres, the fill rule and the
+// buffer formats. Values are those of Mesa 22.3 llvmpipe with an OSMesa RGBA buffer (GL 2.1
+// section 3.5 allows any rule that is consistent; these are the ones the reference applies).
+#pragma once
+
+#include <cstdint>
+
+namespace fl::raster {
+
+// Triangle vertices snap to 1/256 pixel (lp_rast.h FIXED_ORDER = 8).
+inline constexpr int kSubpixelBits = 8;
+inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
+
+// Pixel centres are at integer + 0.5 (half_pixel_center); snapping measures from the centre of
+// pixel (0, 0), so the fixed-point position is round((x - 0.5) * 256), ties to even.
+inline constexpr float kPixelCentreOffset = 0.5f;
+
+// The fill rule, in GL window coordinates (y up): a pixel whose centre lies exactly on an edge is
+// drawn when the edge is a left edge or a horizontal bottom edge, not when it is a right or a
+// horizontal top edge. In the draw module's y-down frame that is an edge-function bias of +1 for
+// edges with dc/dx < 0, or dc/dx == 0 and dc/dy < 0 (llvmpipe's bottom_edge_rule for a window
+// system buffer), and a pixel is covered when all three edge functions are > 0.
+inline constexpr int kFillRuleBias = 1;
+
+// Depth: 24-bit unsigned normalised, z_window * (2^24 - 1) rounded to nearest even (fragments,
+// in float) or to nearest (clears, in double); the upper 8 bits of each 32-bit word stay 0.
+inline constexpr int kDepthBits = 24;
+inline constexpr uint32_t kDepthMax = (1u << kDepthBits) - 1;
+
+// Colour: 8-bit unsigned normalised, rint(clamp(c, 0, 1) * 255), ties to even.
+inline constexpr float kColorMax = 255.0f;
+
+// Lines widen along their minor axis by round(width) * 256 sub-pixels; points are squares of
+// round-half-down(size) pixels; both are limited to 255 (GL_ALIASED_*_RANGE of llvmpipe).
+inline constexpr float kMaxLineWidth = 255.0f;
+inline constexpr float kMaxPointSize = 255.0f;
+
+// A draw is processed in batches of at most this many vertices (draw_pt fetch_pipeline's
+// max_vertices); whether a batch holds a clipped vertex decides how llvmpipe splits quads.
+inline constexpr uint32_t kBatchVertices = 4096;
+
+// Whether llvmpipe's JIT fuses the viewport multiply-add here (it does when the CPU has FMA).
+bool reference_uses_fma();
+
+}  // namespace fl::raster

@@ -1,0 +1,56 @@
+// The rasterizer: processed draws in, a framebuffer out, following the rules of
+// raster_constants.h and the order of Mesa's llvmpipe render path (which draws go through the
+// draw module's clipper, how quads split, triangle/line/point setup, attribute planes sampled
+// at pixel centres, perspective-correct colour, depth test, colour sum, unorm8 conversion).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "fixedlight/raster/draw_pipeline.h"
+#include "fixedlight/raster/machine.h"
+
+namespace fl::raster {
+
+// The framebuffer, stored as the draw module sees it: row 0 at the TOP (y down).
+struct Framebuffer {
+  int width = 0, height = 0;
+  bool has_depth = false;
+  std::vector<uint8_t> rgba8;      // width * height * 4
+  std::vector<float> rgba_float;   // the colour each pixel was last written with, before quantisation
+  std::vector<uint32_t> depth;     // 24-bit values, when has_depth
+  std::vector<uint32_t> writes;    // fragments written per pixel since the last colour clear
+  std::vector<uint8_t> background; // the RGBA8 value the last colour clear left (zero at first)
+  Framebuffer() = default;
+  Framebuffer(int w, int h, bool depth_buffer);
+  std::size_t index(int x, int y_down) const { return static_cast<std::size_t>(y_down) * width + x; }
+};
+
+// How a draw reached the pipeline: it decides llvmpipe's quad split and its 9-vertex heuristic.
+enum class DrawPath : uint8_t { Immediate, Arrays, Elements };
+
+template <Arithmetic A>
+class Rasterizer {
+ public:
+  using T = Scalar<A>;
+  Rasterizer(int width, int height, bool depth_buffer);
+
+  void clear(const ClearRequest& request, const RasterState& state);
+  void draw(const ProcessedDraw<A>& d, DrawPath path);
+
+  const Framebuffer& framebuffer() const { return fb_; }
+
+ private:
+  struct SetupVertex;  // window position and the colours setup reads
+  void draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::vector<PostVertex<T>>& verts,
+                  uint32_t first, uint32_t count);
+  void triangle(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b, const PostVertex<T>& c);
+  void line(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b);
+  void point(const RasterState& r, const PostVertex<T>& v);
+  void fragment(const RasterState& r, int x, int y_down, T z, const Vec4<T>& primary, const Vec4<T>& secondary);
+
+  Framebuffer fb_;
+  bool fma_;
+};
+
+}  // namespace fl::raster

@@ -1,0 +1,579 @@
+// Triangles, lines and points to pixels, as llvmpipe (Mesa 22.3) sets them up and shades them
+// for an OSMesa RGBA buffer. raster_constants.h states the rules; the comments at each step name
+// the Mesa function it follows.
+#include "fixedlight/raster/rasterizer.h"
+
+#include <GL/gl.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fixedlight/lighting/fp_env.h"
+#include "fixedlight/raster/raster_constants.h"
+
+namespace fl::raster {
+
+bool reference_uses_fma() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool has = __builtin_cpu_supports("fma");
+  return has;
+#else
+  return false;
+#endif
+}
+
+Framebuffer::Framebuffer(int w, int h, bool depth_buffer)
+    : width(w),
+      height(h),
+      has_depth(depth_buffer),
+      rgba8(static_cast<std::size_t>(w) * h * 4, 0),
+      rgba_float(static_cast<std::size_t>(w) * h * 4, 0.0f),
+      depth(depth_buffer ? static_cast<std::size_t>(w) * h : 0, 0),
+      writes(static_cast<std::size_t>(w) * h, 0),
+      background(static_cast<std::size_t>(w) * h * 4, 0) {}
+
+namespace {
+
+template <class T>
+T clamp01(T x) {
+  return x > T(0) ? (x > T(1) ? T(1) : x) : T(0);
+}
+
+// Round to nearest, ties to even (cvtps2dq with the default MXCSR).
+template <class T>
+int64_t round_even(T x) {
+  return static_cast<int64_t>(std::nearbyint(x));
+}
+
+// Mesa's util_iround: ties away from zero through x + 0.5 in the value's own precision.
+template <class T>
+int iround(T x) {
+  return x >= T(0) ? static_cast<int>(x + T(0.5)) : static_cast<int>(x - T(0.5));
+}
+
+// a * b + c, fused as llvmpipe's fragment shader evaluates planes (llvm.fmuladd on an FMA CPU).
+template <class T>
+T muladd(T a, T b, T c, bool fused) {
+  return fused ? std::fma(a, b, c) : a * b + c;
+}
+
+// An attribute plane a(X, Y) = A0 + dadx * X + dady * Y over pixel indices (y down).
+template <class T>
+struct Plane {
+  T a0 = 0, dadx = 0, dady = 0;
+  T at(T x, T y, bool fused) const { return muladd(dady, y, muladd(dadx, x, a0, fused), fused); }
+};
+
+bool depth_passes(uint32_t func, uint32_t z, uint32_t stored) {
+  switch (func) {
+    case GL_NEVER: return false;
+    case GL_LESS: return z < stored;
+    case GL_EQUAL: return z == stored;
+    case GL_LEQUAL: return z <= stored;
+    case GL_GREATER: return z > stored;
+    case GL_NOTEQUAL: return z != stored;
+    case GL_GEQUAL: return z >= stored;
+    default: return true;
+  }
+}
+
+}  // namespace
+
+template <Arithmetic A>
+Rasterizer<A>::Rasterizer(int width, int height, bool depth_buffer)
+    : fb_(width, height, depth_buffer), fma_(A == Arithmetic::Float ? reference_uses_fma() : true) {}
+
+template <Arithmetic A>
+void Rasterizer<A>::clear(const ClearRequest& req, const RasterState& state) {
+  if (req.color) {
+    // util_pack_color's float_to_ubyte gives rint(clamp(c) * 255), as fragments do.
+    uint8_t b[4];
+    const float c[4] = {req.color_value.x, req.color_value.y, req.color_value.z, req.color_value.w};
+    for (int k = 0; k < 4; ++k) b[k] = static_cast<uint8_t>(round_even(clamp01(c[k]) * kColorMax));
+    for (std::size_t i = 0; i < fb_.writes.size(); ++i) {
+      for (int k = 0; k < 4; ++k) {
+        fb_.rgba8[i * 4 + k] = b[k];
+        fb_.background[i * 4 + k] = b[k];
+        fb_.rgba_float[i * 4 + k] = clamp01(c[k]);
+      }
+      fb_.writes[i] = 0;
+    }
+  }
+  if (req.depth && fb_.has_depth && state.depth_mask) {
+    // util_pack_z: lrint(d * (2^24 - 1)) in double.
+    const double d = req.depth_value;
+    const uint32_t z = d <= 0.0 ? 0u : (d >= 1.0 ? kDepthMax : static_cast<uint32_t>(std::lrint(d * double(kDepthMax))));
+    std::fill(fb_.depth.begin(), fb_.depth.end(), z);
+  }
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::fragment(const RasterState& r, int x, int y, T z, const Vec4<T>& primary,
+                             const Vec4<T>& secondary) {
+  const std::size_t i = fb_.index(x, y);
+  if (r.depth_test && fb_.has_depth) {
+    // lp_bld_depth: clamp to [0, 1], then rint(z * (2^24 - 1)) in float.
+    const uint32_t zi = static_cast<uint32_t>(round_even(clamp01(z) * T(kDepthMax)));
+    if (!depth_passes(r.depth_func, zi, fb_.depth[i])) return;
+    if (r.depth_mask) fb_.depth[i] = zi;
+  }
+  // The fragment stage: colour sum (GL 2.1 3.9), clamp, rint(c * 255).
+  Vec4<T> out = primary;
+  if (r.separate_specular) {
+    out.x = primary.x + secondary.x;
+    out.y = primary.y + secondary.y;
+    out.z = primary.z + secondary.z;
+  }
+  for (int k = 0; k < 4; ++k) {
+    const T c = clamp01(out[k]);
+    fb_.rgba_float[i * 4 + k] = static_cast<float>(c);
+    fb_.rgba8[i * 4 + k] = static_cast<uint8_t>(round_even(c * T(kColorMax)));
+  }
+  ++fb_.writes[i];
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::triangle(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b,
+                             const PostVertex<T>& c) {
+  // lp_setup_tri.c: snap to 1/256 pixel from the centre of pixel (0, 0), ties to even.
+  const PostVertex<T>* v[3] = {&a, &b, &c};
+  int64_t xs[3], ys[3];
+  for (int i = 0; i < 3; ++i) {
+    xs[i] = round_even((v[i]->window.x - T(kPixelCentreOffset)) * T(kSubpixelOne));
+    ys[i] = round_even((v[i]->window.y - T(kPixelCentreOffset)) * T(kSubpixelOne));
+  }
+  const int64_t area = (xs[0] - xs[1]) * (ys[2] - ys[0]) - (xs[2] - xs[0]) * (ys[0] - ys[1]);
+  if (area == 0) return;  // no pixel centre can be inside; llvmpipe drops it whatever the cull mode
+  // area > 0 is counter-clockwise in GL's (y up) window coordinates.
+  const bool front = (area > 0) == (r.front_face == GL_CCW);
+  if (r.cull && (r.cull_face == GL_FRONT_AND_BACK || (r.cull_face == GL_BACK && !front) ||
+                 (r.cull_face == GL_FRONT && front)))
+    return;
+  if (area < 0) {  // make it counter-clockwise; the provoking v2 keeps its place
+    std::swap(v[0], v[1]);
+    std::swap(xs[0], xs[1]);
+    std::swap(ys[0], ys[1]);
+  }
+  // GL 2.1 2.14.1: a back-facing polygon takes its back colours (chosen by the snapped area).
+  const int face = (r.two_side && !front) ? 1 : 0;
+  const bool flat = r.shade_model == GL_FLAT;
+
+  // Edge functions with the fill-rule bias (raster_constants.h).
+  int64_t dcdx[3], dcdy[3], e0[3];
+  for (int i = 0; i < 3; ++i) {
+    const int j = (i + 1) % 3;
+    dcdx[i] = ys[i] - ys[j];
+    dcdy[i] = xs[i] - xs[j];
+    e0[i] = dcdx[i] * xs[i] - dcdy[i] * ys[i];
+    if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] < 0)) e0[i] += kFillRuleBias;
+  }
+  // Pixel centres (256 X, 256 Y) inside the bounding box, clipped to the framebuffer.
+  const int64_t minx = std::min({xs[0], xs[1], xs[2]}), maxx = std::max({xs[0], xs[1], xs[2]});
+  const int64_t miny = std::min({ys[0], ys[1], ys[2]}), maxy = std::max({ys[0], ys[1], ys[2]});
+  auto ceil_div = [](int64_t p) { return (p + kSubpixelOne - 1) >> kSubpixelBits; };
+  const int x0 = static_cast<int>(std::max<int64_t>(0, ceil_div(minx)));
+  const int x1 = static_cast<int>(std::min<int64_t>(fb_.width - 1, maxx >> kSubpixelBits));
+  const int y0 = static_cast<int>(std::max<int64_t>(0, ceil_div(miny)));
+  const int y1 = static_cast<int>(std::min<int64_t>(fb_.height - 1, maxy >> kSubpixelBits));
+  if (x0 > x1 || y0 > y1) return;
+
+  // lp_state_setup.c: float planes from the unsnapped positions, anchored at pixel (0, 0).
+  const Vec4<T>& p0 = v[0]->window;
+  const Vec4<T>& p1 = v[1]->window;
+  const Vec4<T>& p2 = v[2]->window;
+  const T x0c = p0.x - T(kPixelCentreOffset), y0c = p0.y - T(kPixelCentreOffset);
+  const T dx01 = p0.x - p1.x, dy01 = p0.y - p1.y, dx20 = p2.x - p0.x, dy20 = p2.y - p0.y;
+  const T ooa = T(1) / (dx01 * dy20 - dy01 * dx20);
+  const T dx20o = dx20 * ooa, dy20o = dy20 * ooa, dx01o = dx01 * ooa, dy01o = dy01 * ooa;
+  auto plane = [&](T a0, T a1, T a2) {
+    Plane<T> p;
+    const T da01 = a0 - a1, da20 = a2 - a0;
+    p.dadx = da01 * dy20o - da20 * dy01o;
+    p.dady = da20 * dx01o - da01 * dx20o;
+    p.a0 = a0 - (p.dadx * x0c + p.dady * y0c);
+    return p;
+  };
+  const Plane<T> zplane = plane(p0.z, p1.z, p2.z);
+  const Plane<T> wplane = plane(p0.w, p1.w, p2.w);
+  // Colours are perspective-correct: planes of c/w, multiplied by the reciprocal of the
+  // interpolated 1/w at each pixel. Flat colours come from the provoking vertex v2.
+  Plane<T> cplane[2][4];
+  const bool sum = r.separate_specular;
+  for (int k = 0; k < 4; ++k) {
+    auto attr = [&](int which, const PostVertex<T>& vx) {
+      return which == 0 ? vx.color[face][k] : vx.secondary[face][k];
+    };
+    for (int which = 0; which < (sum ? 2 : 1); ++which)
+      if (!flat)
+        cplane[which][k] = plane(attr(which, *v[0]) * p0.w, attr(which, *v[1]) * p1.w, attr(which, *v[2]) * p2.w);
+  }
+  const Vec4<T> flat0 = v[2]->color[face], flat1 = v[2]->secondary[face];
+
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      bool inside = true;
+      for (int i = 0; i < 3 && inside; ++i)
+        inside = e0[i] + int64_t(kSubpixelOne) * (dcdy[i] * y - dcdx[i] * x) > 0;
+      if (!inside) continue;
+      const T fx = T(x), fy = T(y);
+      const T z = zplane.at(fx, fy, fma_) + T(0);
+      Vec4<T> c0 = flat0, c1 = flat1;
+      if (!flat) {
+        const T rw = T(1) / wplane.at(fx, fy, fma_);
+        for (int k = 0; k < 4; ++k) {
+          c0[k] = cplane[0][k].at(fx, fy, fma_) * rw;
+          if (sum) c1[k] = cplane[1][k].at(fx, fy, fma_) * rw;
+        }
+      }
+      fragment(r, x, y, z, c0, c1);
+    }
+  }
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::line(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b) {
+  // lp_setup_line.c try_setup_line: a parallelogram along the major axis with the diamond-exit
+  // rule at both ends, widened by round(width) * 256 sub-pixels along the minor axis.
+  const PostVertex<T>* v1 = &a;
+  const PostVertex<T>* v2 = &b;
+  const PostVertex<T>* orig1 = v1;
+  const PostVertex<T>* orig2 = v2;
+  const T width = std::max(T(1), std::min(T(r.line_width), T(kMaxLineWidth)));
+  T dx = v1->window.x - v2->window.x;
+  T dy = v1->window.y - v2->window.y;
+  const T area = dx * dx + dy * dy;
+  if (area == T(0)) return;
+  const T ooa = T(1) / area;
+  T info_dx = dx, info_dy = dy;
+  auto sign = [](T t) { return t >= T(0); };
+  auto frac = [](T f) { return f - std::floor(f); };
+  const T half = T(kPixelCentreOffset);
+  T x1diff = v1->window.x - std::floor(v1->window.x) - half;
+  T y1diff = v1->window.y - std::floor(v1->window.y) - half;
+  T x2diff = v2->window.x - std::floor(v2->window.x) - half;
+  T y2diff = v2->window.y - std::floor(v2->window.y) - half;
+  const int fixed_width = iround(width) * kSubpixelOne;
+  T xoff = 0, yoff = 0, xoff_end = 0, yoff_end = 0;
+  auto snap = [](T f) { return iround(T(kSubpixelOne) * f); };
+  int x[4], y[4];
+  bool draw_start, draw_end;
+  if (std::fabs(dx) >= std::fabs(dy)) {
+    const T dydx = dy / dx;
+    if (y2diff == T(-0.5) && dy < T(0)) y2diff = T(0.5);
+    if (std::fabs(x1diff) + std::fabs(y1diff) < T(0.5)) draw_start = true;
+    else if (sign(x1diff) == sign(-dx)) draw_start = false;
+    else if (sign(-y1diff) != sign(dy)) draw_start = true;
+    else {
+      const T yi = frac(v1->window.y) + x1diff * dydx;
+      draw_start = yi < T(1) && yi > T(0);
+    }
+    if (std::fabs(x2diff) + std::fabs(y2diff) < T(0.5)) draw_end = false;
+    else if (sign(x2diff) != sign(-dx)) draw_end = false;
+    else if (sign(-y2diff) == sign(dy)) draw_end = true;
+    else {
+      const T yi = frac(v2->window.y) + x2diff * dydx;
+      draw_end = yi < T(1) && yi > T(0);
+    }
+    const bool will_draw_start = sign(-x1diff) != sign(dx);
+    const bool will_draw_end = sign(x2diff) == sign(-dx) || x2diff == T(0);
+    info_dx *= T(1) + dydx * dydx;
+    info_dy = 0;
+    if (dx < T(0)) {
+      std::swap(v1, v2);
+      dx = -dx;
+      dy = -dy;
+      // The offsets are computed in double in Mesa (0.5 is a double literal there).
+      if (will_draw_start != draw_start) {
+        xoff_end = T(double(-x1diff) - 0.5);
+        yoff_end = xoff_end * dydx;
+      }
+      if (will_draw_end != draw_end) {
+        xoff = T(double(-x2diff) - 0.5);
+        yoff = xoff * dydx;
+      }
+    } else {
+      if (will_draw_start != draw_start) {
+        xoff = T(double(-x1diff) + 0.5);
+        yoff = xoff * dydx;
+      }
+      if (will_draw_end != draw_end) {
+        xoff_end = T(double(-x2diff) + 0.5);
+        yoff_end = xoff_end * dydx;
+      }
+    }
+    x[0] = snap(v1->window.x + xoff - half);
+    x[1] = snap(v2->window.x + xoff_end - half);
+    x[2] = snap(v2->window.x + xoff_end - half);
+    x[3] = snap(v1->window.x + xoff - half);
+    y[0] = snap(v1->window.y + yoff - half) - fixed_width / 2;
+    y[1] = snap(v2->window.y + yoff_end - half) - fixed_width / 2;
+    y[2] = snap(v2->window.y + yoff_end - half) + fixed_width / 2;
+    y[3] = snap(v1->window.y + yoff - half) + fixed_width / 2;
+  } else {
+    const T dxdy = dx / dy;
+    if (x2diff == T(-0.5) && dx < T(0)) x2diff = T(0.5);
+    if (std::fabs(x1diff) + std::fabs(y1diff) < T(0.5)) draw_start = true;
+    else if (sign(-y1diff) == sign(dy)) draw_start = false;
+    else if (sign(x1diff) != sign(-dx)) draw_start = true;
+    else {
+      const T xi = frac(v1->window.x) + y1diff * dxdy;
+      draw_start = xi < T(1) && xi > T(0);
+    }
+    if (std::fabs(x2diff) + std::fabs(y2diff) < T(0.5)) draw_end = false;
+    else if (sign(-y2diff) != sign(dy)) draw_end = false;
+    else if (sign(x2diff) == sign(-dx)) draw_end = true;
+    else {
+      const T xi = frac(v2->window.x) + y2diff * dxdy;
+      draw_end = xi < T(1) && xi >= T(0);
+    }
+    const bool will_draw_start = sign(y1diff) == sign(dy);
+    const bool will_draw_end = sign(-y2diff) == sign(dy) || y2diff == T(0);
+    info_dx = 0;
+    info_dy *= T(1) + dxdy * dxdy;
+    if (dy > T(0)) {
+      std::swap(v1, v2);
+      dx = -dx;
+      dy = -dy;
+      if (will_draw_start != draw_start) {
+        yoff_end = T(double(-y1diff) + 0.5);
+        xoff_end = yoff_end * dxdy;
+      }
+      if (will_draw_end != draw_end) {
+        yoff = T(double(-y2diff) + 0.5);
+        xoff = yoff * dxdy;
+      }
+    } else {
+      if (will_draw_start != draw_start) {
+        yoff = T(double(-y1diff) - 0.5);
+        xoff = yoff * dxdy;
+      }
+      if (will_draw_end != draw_end) {
+        yoff_end = T(double(-y2diff) - 0.5);
+        xoff_end = yoff_end * dxdy;
+      }
+    }
+    x[0] = snap(v1->window.x + xoff - half) - fixed_width / 2;
+    x[1] = snap(v2->window.x + xoff_end - half) - fixed_width / 2;
+    x[2] = snap(v2->window.x + xoff_end - half) + fixed_width / 2;
+    x[3] = snap(v1->window.x + xoff - half) + fixed_width / 2;
+    y[0] = snap(v1->window.y + yoff - half);
+    y[1] = snap(v2->window.y + yoff_end - half);
+    y[2] = snap(v2->window.y + yoff_end - half);
+    y[3] = snap(v1->window.y + yoff - half);
+  }
+
+  int64_t dcdx[4], dcdy[4], e0[4];
+  for (int i = 0; i < 4; ++i) {
+    const int j = (i + 1) % 4;
+    dcdy[i] = int64_t(x[i]) - x[j];
+    dcdx[i] = int64_t(y[i]) - y[j];
+    e0[i] = dcdx[i] * x[i] - dcdy[i] * y[i];
+    if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] < 0)) e0[i] += kFillRuleBias;
+  }
+  // The bounding box as Mesa computes it for the bottom-left convention.
+  const int mnx = std::min({x[0], x[1], x[2], x[3]}), mxx = std::max({x[0], x[1], x[2], x[3]});
+  const int mny = std::min({y[0], y[1], y[2], y[3]}), mxy = std::max({y[0], y[1], y[2], y[3]});
+  const int bx0 = std::max(0, (mnx + (kSubpixelOne - 1)) >> kSubpixelBits);
+  const int bx1 = std::min(fb_.width - 1, ((mxx + (kSubpixelOne - 1)) >> kSubpixelBits) - 1);
+  const int by0 = std::max(0, (mny + (kSubpixelOne - 1) + 1) >> kSubpixelBits);
+  const int by1 = std::min(fb_.height - 1, ((mxy + (kSubpixelOne - 1) + 1) >> kSubpixelBits) - 1);
+  if (bx0 > bx1 || by0 > by1) return;
+
+  // Coefficients from the ORIGINAL endpoint order (setup_line_coefficients: linear/perspective).
+  const Vec4<T>& w1 = orig1->window;
+  const Vec4<T>& w2 = orig2->window;
+  auto plane = [&](T a1, T a2) {
+    Plane<T> p;
+    const T da21 = a1 - a2;
+    p.dadx = da21 * info_dx * ooa;
+    p.dady = da21 * info_dy * ooa;
+    p.a0 = a1 - (p.dadx * (w1.x - half) + p.dady * (w1.y - half));
+    return p;
+  };
+  const Plane<T> zplane = plane(w1.z, w2.z), wplane = plane(w1.w, w2.w);
+  const bool flat = r.shade_model == GL_FLAT;
+  const bool sum = r.separate_specular;
+  Plane<T> cplane[2][4];
+  if (!flat)
+    for (int k = 0; k < 4; ++k) {
+      cplane[0][k] = plane(orig1->color[0][k] * w1.w, orig2->color[0][k] * w2.w);
+      if (sum) cplane[1][k] = plane(orig1->secondary[0][k] * w1.w, orig2->secondary[0][k] * w2.w);
+    }
+  // Lines take the front colour; flat lines the second (provoking) endpoint's.
+  const Vec4<T> flat0 = orig2->color[0], flat1 = orig2->secondary[0];
+  for (int yy = by0; yy <= by1; ++yy) {
+    for (int xx = bx0; xx <= bx1; ++xx) {
+      bool inside = true;
+      for (int i = 0; i < 4 && inside; ++i)
+        inside = e0[i] + int64_t(kSubpixelOne) * (dcdy[i] * yy - dcdx[i] * xx) > 0;
+      if (!inside) continue;
+      const T fx = T(xx), fy = T(yy);
+      const T z = zplane.at(fx, fy, fma_) + T(0);
+      Vec4<T> c0 = flat0, c1 = flat1;
+      if (!flat) {
+        const T rw = T(1) / wplane.at(fx, fy, fma_);
+        for (int k = 0; k < 4; ++k) {
+          c0[k] = cplane[0][k].at(fx, fy, fma_) * rw;
+          if (sum) c1[k] = cplane[1][k].at(fx, fy, fma_) * rw;
+        }
+      }
+      fragment(r, xx, yy, z, c0, c1);
+    }
+  }
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::point(const RasterState& r, const PostVertex<T>& v) {
+  // lp_setup_point.c, "legacy" GL points: a box of round-half-down(size) pixels.
+  const T size = std::min(T(r.point_size), T(kMaxPointSize));
+  const int adj = 1;  // bottom_edge_rule
+  const int x0 = iround(T(kSubpixelOne) * v.window.x);
+  const int y0 = iround(T(kSubpixelOne) * v.window.y) - adj;
+  const int fixed_width = std::max(kSubpixelOne, (iround(T(kSubpixelOne) * size) + kSubpixelOne / 2 - 1) &
+                                                     ~(kSubpixelOne - 1));
+  const int n = fixed_width >> kSubpixelBits;
+  int bx0, by0;
+  if (n == 1) {
+    bx0 = x0 >> kSubpixelBits;
+    by0 = y0 >> kSubpixelBits;
+  } else if (n & 1) {
+    bx0 = (x0 >> kSubpixelBits) - (n - 1) / 2;
+    by0 = (y0 >> kSubpixelBits) - (n - 1) / 2;
+  } else {
+    bx0 = ((x0 + kSubpixelOne / 2) >> kSubpixelBits) - n / 2;
+    by0 = ((y0 + kSubpixelOne / 2) >> kSubpixelBits) - n / 2;
+  }
+  const int xa = std::max(0, bx0), xb = std::min(fb_.width - 1, bx0 + n - 1);
+  const int ya = std::max(0, by0), yb = std::min(fb_.height - 1, by0 + n - 1);
+  // Constant attributes: c/w premultiplied, then multiplied by 1/(1/w) as for every fragment.
+  const bool flat = r.shade_model == GL_FLAT;
+  const T z = v.window.z + T(0);
+  Vec4<T> c0 = v.color[0], c1 = v.secondary[0];
+  if (!flat) {
+    const T rw = T(1) / v.window.w;
+    for (int k = 0; k < 4; ++k) {
+      c0[k] = (v.color[0][k] * v.window.w) * rw;
+      c1[k] = (v.secondary[0][k] * v.window.w) * rw;
+    }
+  }
+  for (int yy = ya; yy <= yb; ++yy)
+    for (int xx = xa; xx <= xb; ++xx) fragment(r, xx, yy, z, c0, c1);
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
+  const DenormalsAreZero fp_env(A == Arithmetic::Float);  // the draw module and llvmpipe setup run FTZ/DAZ
+  // Original vertices: clamped colours, llvmpipe's fused viewport transform.
+  std::vector<PostVertex<T>> verts = post_vertices<A>(d, fb_.height, /*clamp_colors=*/true, fma_);
+  const uint32_t n = static_cast<uint32_t>(verts.size());
+  // Independent primitives go through the draw module in batches of whole primitives of at most
+  // kBatchVertices vertices; each batch decides on its own whether it needs the clipper.
+  uint32_t per = 0;
+  switch (d.mode) {
+    case GL_POINTS: per = 1; break;
+    case GL_LINES: per = 2; break;
+    case GL_TRIANGLES: per = 3; break;
+    case GL_QUADS: per = 4; break;
+    default: per = 0; break;  // strips, fans, loops, polygons: one batch (see draw_batch)
+  }
+  if (per == 0 || n <= kBatchVertices) {
+    draw_batch(d, path, verts, 0, n);
+    return;
+  }
+  const uint32_t step = (kBatchVertices / per) * per;
+  for (uint32_t first = 0; first < n; first += step) draw_batch(d, path, verts, first, std::min(step, n - first));
+}
+
+template <Arithmetic A>
+void Rasterizer<A>::draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::vector<PostVertex<T>>& verts,
+                               uint32_t first, uint32_t count) {
+  const RasterState& r = d.raster;
+  const bool flat = r.shade_model == GL_FLAT;
+  const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;
+  bool clipped = false;
+  for (uint32_t i = first; i < first + count && !clipped; ++i) clipped = verts[i].clipmask != 0;
+  // The draw module's primitive pipeline runs for polygon modes or a batch with a clipped
+  // vertex; otherwise llvmpipe takes the vertices as they are (lp_setup_vbuf.c).
+  const bool pipeline = unfilled || clipped;
+
+  std::vector<Primitive> prims = decompose(d.mode, count);
+  if (!pipeline && d.mode == GL_QUADS && !flat && path != DrawPath::Elements) {
+    // lp_setup_draw_arrays splits a smooth quad along v0-v2: (v0, v1, v2), (v0, v2, v3).
+    for (std::size_t k = 0; k + 1 < prims.size(); k += 2) {
+      const uint32_t q = prims[k].v[0];  // quads decompose to (q, q+1, q+3), (q+1, q+2, q+3)
+      prims[k].v[0] = q, prims[k].v[1] = q + 1, prims[k].v[2] = q + 2;
+      prims[k + 1].v[0] = q, prims[k + 1].v[1] = q + 2, prims[k + 1].v[2] = q + 3;
+    }
+  } else if (!pipeline && d.mode == GL_QUAD_STRIP) {
+    // llvmpipe's own decomposition emits each quad's two triangles in the other order.
+    for (std::size_t k = 0; k + 1 < prims.size(); k += 2) std::swap(prims[k], prims[k + 1]);
+  }
+  for (Primitive& p : prims)
+    for (int k = 0; k < p.count; ++k) p.v[k] += first;
+
+  const auto vp = viewport_transform<A>(r, fb_.height);
+  const bool front_ccw = r.front_face == GL_CCW;
+  for (Primitive p : prims) {
+    if (p.count == 1) {
+      if (verts[p.v[0]].clipmask == 0) point(r, verts[p.v[0]]);  // clipped by its centre
+      continue;
+    }
+    if (p.count == 2) {
+      if (pipeline && !clip_line<A>(verts, p, vp, flat)) continue;
+      line(r, verts[p.v[0]], verts[p.v[1]]);
+      continue;
+    }
+    if (!pipeline) {
+      triangle(r, verts[p.v[0]], verts[p.v[1]], verts[p.v[2]]);
+      continue;
+    }
+    for (const Primitive& t : clip_triangle<A>(verts, p, vp, flat)) {
+      PostVertex<T> v[3] = {verts[t.v[0]], verts[t.v[1]], verts[t.v[2]]};
+      const T det = triangle_det(v[0], v[1], v[2]);
+      if (r.cull) {  // draw_pipe_cull.c, with the float determinant, before llvmpipe's own cull
+        const bool front = det != T(0) && ((det < T(0)) == front_ccw);
+        if (r.cull_face == GL_FRONT_AND_BACK || (r.cull_face == GL_FRONT && front) ||
+            (r.cull_face == GL_BACK && !front))
+          continue;
+      }
+      if (!unfilled) {
+        triangle(r, v[0], v[1], v[2]);
+        continue;
+      }
+      // With a polygon mode the draw module, not llvmpipe, does two-sided colour selection.
+      RasterState drawn = r;
+      drawn.two_side = false;
+      // Polygon modes: the draw module chooses the back colours (float det), copies the
+      // provoking colour for flat shading, then sends edges or vertices to line/point setup.
+      if (r.two_side && det * (front_ccw ? T(-1) : T(1)) < T(0))
+        for (auto& x : v) {
+          x.color[0] = x.color[1];
+          x.secondary[0] = x.secondary[1];
+        }
+      if (flat)
+        for (int k = 0; k < 2; ++k) {
+          v[k].color[0] = v[2].color[0];
+          v[k].secondary[0] = v[2].secondary[0];
+        }
+      const bool cw = det >= T(0);
+      const uint32_t mode = (cw == front_ccw) ? r.polygon_mode[1] : r.polygon_mode[0];
+      if (mode == GL_FILL) {
+        triangle(drawn, v[0], v[1], v[2]);
+      } else if (mode == GL_LINE) {
+        if ((t.flags & kEdge2) && v[2].edgeflag) line(drawn, v[2], v[0]);
+        if ((t.flags & kEdge0) && v[0].edgeflag) line(drawn, v[0], v[1]);
+        if ((t.flags & kEdge1) && v[1].edgeflag) line(drawn, v[1], v[2]);
+      } else {
+        if ((t.flags & kEdge0) && v[0].edgeflag) point(drawn, v[0]);
+        if ((t.flags & kEdge1) && v[1].edgeflag) point(drawn, v[1]);
+        if ((t.flags & kEdge2) && v[2].edgeflag) point(drawn, v[2]);
+      }
+    }
+  }
+}
+
+template class Rasterizer<Arithmetic::Float>;
+template class Rasterizer<Arithmetic::Spec>;
+
+}  // namespace fl::raster
