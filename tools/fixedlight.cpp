@@ -12,6 +12,7 @@
 #include <iostream>
 
 #include "fixedlight/conformance/compare.h"
+#include "fixedlight/conformance/engine_backend.h"
 #include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/runner.h"
@@ -30,7 +31,8 @@ fc::Driver parse_driver(const std::string& s) {
   return s == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
 }
 
-int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame) {
+int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame,
+               bool llvmpipe_program) {
   fl::scenes::Scene scene;
   try {
     scene = fl::scenes::load_scene(scene_path);
@@ -52,8 +54,26 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   }
   const int k = frame < 0 ? frames - 1 : frame;
   if (backend == "engine") {
-    std::cerr << "fixedlight render: the engine's rasterizer is not available yet; use --backend osmesa\n";
-    return kExitBadInput;
+    fc::EngineOptions eo;
+    eo.llvmpipe_program = llvmpipe_program;
+    const fc::EngineRun<fl::Arithmetic::Float> run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
+    if (k >= static_cast<int>(run.frames.size())) {
+      std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", scene_path, run.frames.size());
+      return kExitFail;
+    }
+    const fl::raster::Framebuffer& fb = run.frames[k];
+    try {
+      if (ext == ".png") {
+        fc::write_png(out_path, fc::to_rgba8_image(fb));
+      } else {
+        fc::write_exr(out_path, fc::to_float_image(fb));
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight render: " << e.what() << "\n";
+      return kExitFail;
+    }
+    std::cout << fmt::format("{}: frame {} of {} ({}x{}) written by the engine\n", out, k, frames, fb.width, fb.height);
+    return kExitOk;
   }
   fc::ReferenceOptions ro;
   ro.feedback = false;
@@ -169,9 +189,12 @@ int main(int argc, char** argv) {
   render->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
   render->add_option("-o,--output", out, "Output image: .png (RGBA8, top row first) or .exr (float RGBA + Z)")
       ->required();
-  render->add_option("--backend", backend, "Who renders: the engine or Mesa's OSMesa")
+  render->add_option("--backend", backend, "Who renders: the engine (default) or Mesa's OSMesa")
       ->check(CLI::IsMember({"engine", "osmesa"}));
   render->add_option("--frame", frame, "Frame number, from 0 (default: the last)");
+  bool tgsi_program = false;
+  render->add_flag("--softpipe-lighting", tgsi_program,
+                   "Engine: light vertices as softpipe's tgsi_exec does (default: as llvmpipe's JIT, whose pixels the rasterizer reproduces)");
 
   CLI::App* compare = app.add_subcommand("compare", "Run a scene through the engine and OSMesa and diff them");
   compare->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
@@ -198,7 +221,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (render->parsed()) return run_render(scene, out, backend, frame);
+  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program);
   if (compare->parsed()) return run_compare(scene, driver, json, time_limit, variations);
   if (conform->parsed()) return run_conform(conform_paths, driver, report, time_limit);
   return kExitBadInput;

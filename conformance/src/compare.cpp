@@ -69,11 +69,15 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   }
   c.error_mismatches = diff_errors(fl32.log.errors, ref.errors);
   // The rasterizer reproduces llvmpipe's rules; softpipe rasterizes differently, so pixels are
-  // compared against llvmpipe only.
+  // compared against llvmpipe only, from a float-mode run with llvmpipe's program arithmetic.
   const bool compare_pixels = options.driver == Driver::Llvmpipe;
+  EngineOptions lo = eo;
+  lo.llvmpipe_program = true;
   if (compare_pixels) {
-    c.pixels = diff_frames(fl32.frames, ref.frames);
-    c.engine_frames = fl32.frames.size();
+    const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
+    c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, lp.feedback, ref.feedback);
+    c.pixels = diff_frames(lp.frames, ref.frames);
+    c.engine_frames = lp.frames.size();
     c.reference_frames = ref.frames.size();
   }
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
@@ -116,16 +120,19 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
     const KnownDefect::Variation& variation = *c.defect->variation_for(std::string(driver_name(options.driver)));
-    EngineOptions with;
-    with.keep_draws = eo.keep_draws;
-    with.variations = variation.bit;
+    EngineOptions with = eo;
+    with.variations |= variation.bit;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
     const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, quirk.feedback, ref.feedback);
     const bool sums_ok = ref.color_sums.empty() || diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass();
     const bool errors_ok = diff_errors(quirk.log.errors, ref.errors).empty();
-    bool pixels_ok = !compare_pixels || quirk.frames.size() == ref.frames.size();
-    if (compare_pixels)
-      for (const PixelDiff& p : diff_frames(quirk.frames, ref.frames)) pixels_ok = pixels_ok && p.pass();
+    bool pixels_ok = true;
+    if (compare_pixels) {
+      with.llvmpipe_program = true;
+      const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
+      pixels_ok = lq.frames.size() == ref.frames.size();
+      for (const PixelDiff& p : diff_frames(lq.frames, ref.frames)) pixels_ok = pixels_ok && p.pass();
+    }
     if (qd.pass() && sums_ok && errors_ok && pixels_ok) {
       c.verdict = Verdict::KnownDefect;
       c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
@@ -246,6 +253,10 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                     c.float_diff.stale_colors);
   print_diff(os, "float", c.float_diff);
   print_diff(os, "spec", c.spec_diff);
+  if (c.driver == Driver::Llvmpipe) {
+    os << "  float mode with llvmpipe's program arithmetic (z-first dot products, lp_build_pow), as the pixels use it:\n";
+    print_diff(os, "lp", c.llvmpipe_diff);
+  }
   if (c.float_sums.measured) {
     os << fmt::format("colour sums (front primary + secondary, from a GL_FLOAT buffer): {} vertices, {} not drawn by the reference\n",
                       c.float_sums.vertices, c.float_sums.missing);
@@ -298,6 +309,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   if (c.verdict != Verdict::Error || !c.renderer.empty()) {
     j["vertex_diff"]["float"] = stats_json(c.float_diff);
     j["vertex_diff"]["spec"] = stats_json(c.spec_diff);
+    if (c.driver == Driver::Llvmpipe) j["vertex_diff"]["float_llvmpipe_program"] = stats_json(c.llvmpipe_diff);
     if (c.float_sums.measured) {
       j["color_sums"]["float"] = sums_json(c.float_sums);
       j["color_sums"]["spec"] = sums_json(c.spec_sums);

@@ -51,6 +51,7 @@ template <Arithmetic A>
 EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions& options)
     : machine_(scene.window_width, scene.window_height), feedback_(scene.window_height), options_(options) {
   machine_.set_variations(options.variations);
+  machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
 }
 

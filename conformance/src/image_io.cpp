@@ -1,6 +1,8 @@
 // PNG through libpng, EXR through OpenEXR, both via a temporary file and a rename.
 #include "fixedlight/conformance/image_io.h"
 
+#include "fixedlight/raster/raster_constants.h"
+
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
@@ -8,6 +10,7 @@
 #include <png.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -42,6 +45,29 @@ struct PngWriter {
 };
 
 }  // namespace
+
+Rgba8Image to_rgba8_image(const raster::Framebuffer& fb) {
+  Rgba8Image img{fb.width, fb.height, std::vector<uint8_t>(fb.rgba8.size())};
+  for (int y = 0; y < fb.height; ++y)
+    std::copy_n(&fb.rgba8[fb.index(0, fb.height - 1 - y) * 4], static_cast<std::size_t>(fb.width) * 4,
+                &img.rgba[static_cast<std::size_t>(y) * fb.width * 4]);
+  return img;
+}
+
+FloatImage to_float_image(const raster::Framebuffer& fb) {
+  FloatImage img;
+  img.width = fb.width;
+  img.height = fb.height;
+  img.rgba.resize(fb.rgba_float.size());
+  if (fb.has_depth) img.depth.resize(fb.depth.size());
+  for (int y = 0; y < fb.height; ++y) {
+    const std::size_t src = fb.index(0, fb.height - 1 - y), dst = static_cast<std::size_t>(y) * fb.width;
+    std::copy_n(&fb.rgba_float[src * 4], static_cast<std::size_t>(fb.width) * 4, &img.rgba[dst * 4]);
+    if (fb.has_depth)
+      for (int x = 0; x < fb.width; ++x) img.depth[dst + x] = float(fb.depth[src + x] / double(raster::kDepthMax));
+  }
+  return img;
+}
 
 void write_file_atomically(const std::filesystem::path& file, const std::string& bytes) {
   const auto tmp = temporary_beside(file);

@@ -243,6 +243,8 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   DerivedLighting<T> d;
   d.key = make_key<A>(s, mv, batch);
   d.variations = batch.variations;
+  d.gallivm = batch.gallivm;
+  d.gallivm_fused = batch.gallivm_fused;
   d.material = s.material;
   d.color_material = s.color_material;
   d.eye_from_object = mv.eye_from_object;

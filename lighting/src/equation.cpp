@@ -42,7 +42,7 @@ constexpr MaterialMask kSceneColorBits(int face) {
 // ------------------------------------------------------------------------------------------
 // Float mode: the program of ffvertex_prog.c build_lighting(), operation by operation.
 
-void light_one_face_float(const LightingKey& key, uint32_t variations, const Vec4f& lit_in_dots,
+void light_one_face_float(const LightingKey& key, const mesa::ProgramOps& ops, uint32_t variations, const Vec4f& lit_in_dots,
                           bool has_att, float att, const Vec4f& ambient, const Vec4f& diffuse,
                           const Vec4f& specular, Vec4f& col0, Vec4f& col1, bool separate) {
   Vec4f lit;
@@ -57,14 +57,14 @@ void light_one_face_float(const LightingKey& key, uint32_t variations, const Vec
       const float d = lit_in_dots.x;
       lit = {1.0f, mesa::max(d, 0.0f), d > 0.0f ? 1.0f : 0.0f, 1.0f};
     } else {
-      lit = mesa::lit(lit_in_dots, (variations & kLlvmpipePowZeroIsZero) != 0);
+      lit = mesa::lit(lit_in_dots, ops, (variations & kLlvmpipePowZeroIsZero) != 0);
     }
     lit = {lit.x * att, lit.y * att, lit.z * att, lit.w * att};
     col0 = {mesa::mad(lit.x, ambient.x, col0.x), mesa::mad(lit.x, ambient.y, col0.y),
             mesa::mad(lit.x, ambient.z, col0.z), mesa::mad(lit.x, ambient.w, col0.w)};
   } else {
     if (!key.shininess_zero) {
-      lit = mesa::lit(lit_in_dots, (variations & kLlvmpipePowZeroIsZero) != 0);
+      lit = mesa::lit(lit_in_dots, ops, (variations & kLlvmpipePowZeroIsZero) != 0);
     } else {
       // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots.z
       const Vec4f& s = lit_in_dots;
@@ -87,14 +87,15 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
   const LightingKey& key = d.key;
   const bool two = key.two_side;
   const bool separate = key.separate_specular;
+  const mesa::ProgramOps ops{d.gallivm, d.gallivm_fused};
 
   // get_transformed_normal: eye-space transform, then normalise or rescale.
   Vec3f n = v.normal;
   if (key.eye_space) {
-    n = {dot(n, d.normal_rows[0]), dot(n, d.normal_rows[1]), dot(n, d.normal_rows[2])};
+    n = {ops.dot(n, d.normal_rows[0]), ops.dot(n, d.normal_rows[1]), ops.dot(n, d.normal_rows[2])};
   }
   if (key.normalize) {
-    n = mesa::normalize_program(n);
+    n = ops.normalize(n);
   } else if (key.eye_space == key.rescale_normal) {
     // Rescale in eye space, or (object space, no rescale) the identity factor Mesa still applies.
     n = n * d.normal_scale;
@@ -113,7 +114,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     }
   }
   Vec3f eye_hat{};
-  if (key.local_viewer) eye_hat = mesa::normalize_program(V.xyz());
+  if (key.local_viewer) eye_hat = ops.normalize(V.xyz());
 
   Material mat[2] = {material_at(d, pvm, v, kFront), material_at(d, pvm, v, kBack)};
   const MaterialMask varying = key.per_vertex_material | key.color_material;
@@ -142,7 +143,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     } else {
       // SUB VPpli, Ppli, V; DP3 dist, VPpli, VPpli; RSQ dist, dist; MUL VPpli, VPpli, dist
       const Vec3f diff{L.position.x - V.x, L.position.y - V.y, L.position.z - V.z};
-      dist_sq = dot(diff, diff);
+      dist_sq = ops.dot(diff, diff);
       dist_rsq = mesa::rsq(dist_sq);
       vp = diff * dist_rsq;
     }
@@ -152,12 +153,12 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     float att = 1.0f;
     if (L.key.spot) {
       // DP3 spot, -VPpli, spotdir; SLT slt, cos_cutoff, spot; ABS; POW spot, exponent; MUL
-      const float spot = dot(-vp, L.spot_direction);
+      const float spot = ops.dot(-vp, L.spot_direction);
       // GL 2.1 2.14.1: the cone includes its edge (dot >= cos cutoff); Mesa's SLT is strict (a
       // known reference defect, visible only when the dot product equals the cosine exactly).
       const float inside = (d.variations & kMesaSpotEdgeStrict) ? mesa::slt(L.cos_cutoff, spot)
                                                                  : (L.cos_cutoff <= spot ? 1.0f : 0.0f);
-      att = inside * mesa::pow(std::fabs(spot), L.spot_exponent);
+      att = inside * ops.pow(std::fabs(spot), L.spot_exponent);
       has_att = true;
     }
     if (L.key.attenuated && !L.key.directional) {
@@ -165,8 +166,9 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       // d = sqrtf(d^2) and the distance vector is (rsq(d^2) * d, d, d * d) -- its first
       // component is close to, not exactly, 1. Then DP3 with (c, l, q) and RCP.
       const float d1 = std::sqrt(dist_sq);
-      const Vec3f dvec{dist_rsq * d1, d1, d1 * d1};
-      const float denom_inv = mesa::rcp(dot(L.attenuation, dvec));
+      // gallivm's scalar NIR also folds sqrt(a) * sqrt(a) to |a|: its d*d is d^2 itself.
+      const Vec3f dvec{dist_rsq * d1, d1, ops.gallivm ? std::fabs(dist_sq) : d1 * d1};
+      const float denom_inv = mesa::rcp(ops.dot(L.attenuation, dvec));
       att = has_att ? denom_inv * att : denom_inv;
       has_att = true;
     }
@@ -174,22 +176,22 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     Vec3f half{};
     if (!key.shininess_zero) {
       if (key.local_viewer) {
-        half = mesa::normalize_program(vp - eye_hat);
+        half = ops.normalize(vp - eye_hat);
       } else if (L.key.directional) {
         half = L.half_infinite;
       } else {
-        half = mesa::normalize_program(vp + Vec3f{0.0f, 0.0f, 1.0f});
+        half = ops.normalize(vp + Vec3f{0.0f, 0.0f, 1.0f});
       }
     }
 
     // dots = (n.VP, n.h, -back shininess, front shininess); with the shininess-zero key all four
     // components are n.VP.
     Vec4f dots;
-    const float ndotvp = dot(n, vp);
+    const float ndotvp = ops.dot(n, vp);
     if (key.shininess_zero) {
       dots = {ndotvp, ndotvp, ndotvp, ndotvp};
     } else {
-      dots = {ndotvp, dot(n, half), -back_shininess, front_shininess};
+      dots = {ndotvp, ops.dot(n, half), -back_shininess, front_shininess};
     }
 
     // Products: precomputed unless the material property varies per vertex, in which case the
@@ -199,7 +201,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       if (!(varying & material_bit(p, f))) return pre;
       return {light.x * mvalue.x, light.y * mvalue.y, light.z * mvalue.z, light.w * mvalue.w};
     };
-    light_one_face_float(key, d.variations, dots, has_att, att,
+    light_one_face_float(key, ops, d.variations, dots, has_att, att,
                          prod(kFront, MaterialProperty::Ambient, L.ambient, mat[kFront].ambient, L.ambient_product[kFront]),
                          prod(kFront, MaterialProperty::Diffuse, L.diffuse, mat[kFront].diffuse, L.diffuse_product[kFront]),
                          prod(kFront, MaterialProperty::Specular, L.specular, mat[kFront].specular, L.specular_product[kFront]),
@@ -211,7 +213,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       // computes per-vertex back products with an X-only write mask (ffvertex_prog.c
       // build_lighting, `emit_op2(p, OPCODE_MUL, tmp, 1, ...)`), a known reference defect; the
       // engine follows the spec and multiplies all components.
-      light_one_face_float(key, d.variations, bdots, has_att, att,
+      light_one_face_float(key, ops, d.variations, bdots, has_att, att,
                            prod(kBack, MaterialProperty::Ambient, L.ambient, mat[kBack].ambient, L.ambient_product[kBack]),
                            prod(kBack, MaterialProperty::Diffuse, L.diffuse, mat[kBack].diffuse, L.diffuse_product[kBack]),
                            prod(kBack, MaterialProperty::Specular, L.specular, mat[kBack].specular, L.specular_product[kBack]),

@@ -14,14 +14,7 @@
 
 namespace fl::raster {
 
-bool reference_uses_fma() {
-#if defined(__x86_64__) || defined(__i386__)
-  static const bool has = __builtin_cpu_supports("fma");
-  return has;
-#else
-  return false;
-#endif
-}
+bool reference_uses_fma() { return cpu_has_fma(); }
 
 Framebuffer::Framebuffer(int w, int h, bool depth_buffer)
     : width(w),

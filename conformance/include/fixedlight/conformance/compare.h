@@ -37,6 +37,8 @@ struct SceneComparison {
   std::string renderer, version;
   double reference_seconds = 0.0, engine_seconds = 0.0;
   VertexDiff float_diff, spec_diff;
+  // Against llvmpipe: the float mode with llvmpipe's program arithmetic (the one the pixels use).
+  VertexDiff llvmpipe_diff;
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
   std::size_t engine_frames = 0, reference_frames = 0;

@@ -26,6 +26,7 @@ struct EngineOptions {
   bool keep_draws = false;
   bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
+  bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
 };
 
 template <Arithmetic A>

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "fixedlight/raster/rasterizer.h"
+
 namespace fl::conformance {
 
 // An RGBA8 image with row 0 at the BOTTOM (GL's window orientation, OSMesa's buffer layout).
@@ -21,6 +23,11 @@ struct FloatImage {
   std::vector<float> rgba;
   std::vector<float> depth;  // width * height, or empty
 };
+
+// The engine's framebuffer (row 0 at the top) as images (row 0 at the bottom): the RGBA8 bytes,
+// and the colour before quantisation (plus depth as z in [0, 1]) in float.
+Rgba8Image to_rgba8_image(const raster::Framebuffer& fb);
+FloatImage to_float_image(const raster::Framebuffer& fb);
 
 // Throw std::runtime_error naming the file on failure; nothing is left behind then.
 void write_png(const std::filesystem::path& file, const Rgba8Image& image);

@@ -103,6 +103,8 @@ template <class T>
 struct DerivedLighting {
   LightingKey key{};
   uint32_t variations = 0;  // Variation bits
+  bool gallivm = false;     // see BatchTraits
+  bool gallivm_fused = true;
   std::array<DerivedLight<T>, kMaxLights> lights{};  // the enabled ones, ascending, first key.enabled_lights
   std::array<Vec4<T>, 2> scene_color{};   // emission + model ambient * material ambient; w = diffuse alpha
   Vec4<T> model_ambient{};
@@ -119,6 +121,10 @@ struct DerivedLighting {
 struct BatchTraits {
   MaterialMask per_vertex_material = 0;
   uint32_t variations = 0;  // Variation bits (off in every normal run)
+  // The float mode's program as llvmpipe's gallivm JIT runs it (z-first dot products,
+  // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
+  bool gallivm = false;
+  bool gallivm_fused = true;
 };
 
 template <Arithmetic A>

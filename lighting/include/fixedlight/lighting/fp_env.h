@@ -13,6 +13,17 @@
 
 namespace fl {
 
+// Whether this CPU has fused multiply-add: llvmpipe's JIT then fuses where Mesa asks for
+// llvm.fmuladd, and the engine does the same to match it.
+inline bool cpu_has_fma() {
+#if defined(__x86_64__) || defined(__i386__)
+  static const bool has = __builtin_cpu_supports("fma");
+  return has;
+#else
+  return false;
+#endif
+}
+
 class DenormalsAreZero {
  public:
   explicit DenormalsAreZero(bool enable = true) {
