@@ -2,7 +2,7 @@
 // libraries.
 //
 //   fixedlight render SCENE -o OUT.png [--backend engine|osmesa] [--frame K]
-//   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE]
+//   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE] [--report DIR]
 //   fixedlight conform [SCENES or folders...] [--driver llvmpipe|softpipe|both] [--report DIR]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -29,6 +29,21 @@ constexpr int kExitBadInput = 2;
 
 fc::Driver parse_driver(const std::string& s) {
   return s == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
+}
+
+// Writes a frame (the engine's framebuffer or a reference frame) as PNG or EXR by the extension.
+template <class Image>
+bool write_image(const std::filesystem::path& out, const Image& frame) {
+  try {
+    if (out.extension() == ".png")
+      fc::write_png(out, fc::to_rgba8_image(frame));
+    else
+      fc::write_exr(out, fc::to_float_image(frame));
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight render: " << e.what() << "\n";
+    return false;
+  }
+  return true;
 }
 
 int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame,
@@ -62,16 +77,7 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
       return kExitFail;
     }
     const fl::raster::Framebuffer& fb = run.frames[k];
-    try {
-      if (ext == ".png") {
-        fc::write_png(out_path, fc::to_rgba8_image(fb));
-      } else {
-        fc::write_exr(out_path, fc::to_float_image(fb));
-      }
-    } catch (const std::exception& e) {
-      std::cerr << "fixedlight render: " << e.what() << "\n";
-      return kExitFail;
-    }
+    if (!write_image(out_path, fb)) return kExitFail;
     std::cout << fmt::format("{}: frame {} of {} ({}x{}) written by the engine\n", out, k, frames, fb.width, fb.height);
     return kExitOk;
   }
@@ -88,33 +94,16 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
     return kExitFail;
   }
   const fc::Frame& f = run.frames[k];
-  try {
-    if (ext == ".png") {
-      fc::write_png(out_path, {f.width, f.height, f.rgba});
-    } else {
-      fc::FloatImage img;
-      img.width = f.width;
-      img.height = f.height;
-      img.rgba.resize(f.rgba.size());
-      for (std::size_t i = 0; i < f.rgba.size(); ++i) img.rgba[i] = f.rgba[i] / 255.0f;
-      if (!f.depth.empty()) {
-        img.depth.resize(f.depth.size());
-        for (std::size_t i = 0; i < f.depth.size(); ++i) img.depth[i] = float(f.depth[i] / 16777215.0);
-      }
-      fc::write_exr(out_path, img);
-    }
-  } catch (const std::exception& e) {
-    std::cerr << "fixedlight render: " << e.what() << "\n";
-    return kExitFail;
-  }
+  if (!write_image(out_path, f)) return kExitFail;
   std::cout << fmt::format("{}: frame {} of {} ({}x{}, {}) written by {}\n", out, k, frames, f.width, f.height,
                            run.renderer, backend);
   return kExitOk;
 }
 
 int run_compare(const std::string& scene_path, const std::string& driver, const std::string& json_path,
-                double time_limit, const std::vector<std::string>& variations) {
+                const std::string& report_dir, double time_limit, const std::vector<std::string>& variations) {
   fc::CompareOptions o;
+  o.keep_images = !report_dir.empty();
   o.driver = parse_driver(driver);
   o.time_limit_seconds = time_limit;
   for (const std::string& v : variations) {
@@ -130,6 +119,15 @@ int run_compare(const std::string& scene_path, const std::string& driver, const 
   if (!json_path.empty()) {
     try {
       fc::write_file_atomically(json_path, fc::comparison_json(c).dump(2) + "\n");
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight compare: " << e.what() << "\n";
+      return kExitFail;
+    }
+  }
+  if (!report_dir.empty() && !(c.verdict == fc::Verdict::Error && c.renderer.empty())) {
+    try {
+      const auto files = fc::write_comparison_report(report_dir, c);
+      std::cout << fmt::format("report: {} ({} files)\n", report_dir, files.size());
     } catch (const std::exception& e) {
       std::cerr << "fixedlight compare: " << e.what() << "\n";
       return kExitFail;
@@ -154,6 +152,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   }
   fc::RunnerOptions o;
   o.time_limit_seconds = time_limit;
+  o.report_dir = report;
   if (driver == "both") o.drivers = {fc::Driver::Llvmpipe, fc::Driver::Softpipe};
   else o.drivers = {parse_driver(driver)};
   const fc::RunSummary s = fc::run_scenes(scenes, o, [](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
@@ -163,6 +162,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   });
   std::cout << "\n";
   fc::print_summary(std::cout, s);
+  for (const std::string& e : s.report_errors) std::cerr << "fixedlight conform: " << e << "\n";
   if (!report.empty()) {
     try {
       fc::write_report(report, s);
@@ -203,6 +203,10 @@ int main(int argc, char** argv) {
   compare->add_option("--json", json, "Also write every figure as JSON to this file");
   compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)");
   std::vector<std::string> variations;
+  std::string compare_report;
+  compare->add_option("--report", compare_report,
+                      "Write a report folder: the diff as text and JSON, and per frame the reference image, ours, "
+                      "a difference heatmap (PNG) and the signed difference (EXR)");
   compare->add_option("--variation", variations,
                       "Run the engine with a reference quirk reproduced (see conformance/known_defects.json)");
 
@@ -222,7 +226,7 @@ int main(int argc, char** argv) {
     return code == 0 ? kExitOk : kExitBadInput;
   }
   if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program);
-  if (compare->parsed()) return run_compare(scene, driver, json, time_limit, variations);
+  if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations);
   if (conform->parsed()) return run_conform(conform_paths, driver, report, time_limit);
   return kExitBadInput;
 }

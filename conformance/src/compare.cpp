@@ -3,10 +3,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <ostream>
+#include <sstream>
+#include <stdexcept>
 
 #include "fixedlight/conformance/engine_backend.h"
+#include "fixedlight/conformance/image_io.h"
 #include "fixedlight/scenes/parser.h"
 
 namespace fl::conformance {
@@ -79,7 +83,11 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     c.pixels = diff_frames(lp.frames, ref.frames);
     c.engine_frames = lp.frames.size();
     c.reference_frames = ref.frames.size();
+    if (options.keep_images) c.engine_images = lp.frames;
+  } else if (options.keep_images) {
+    c.engine_images = fl32.frames;
   }
+  if (options.keep_images) c.reference_images = ref.frames;
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
 
   std::vector<std::string> problems;
@@ -340,6 +348,31 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   }
   if (c.defect) j["known_defect"] = c.defect->id;
   return j;
+}
+
+std::vector<std::filesystem::path> write_comparison_report(const std::filesystem::path& dir, const SceneComparison& c) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw std::runtime_error(dir.string() + ": cannot create the report folder: " + ec.message());
+  std::vector<std::filesystem::path> written;
+  auto file = [&](const std::string& name) { return written.emplace_back(dir / name); };
+  std::ostringstream text;
+  print_comparison(text, c);
+  write_file_atomically(file("comparison.txt"), text.str());
+  write_file_atomically(file("comparison.json"), comparison_json(c).dump(2) + "\n");
+  const std::size_t frames = std::max(c.engine_images.size(), c.reference_images.size());
+  for (std::size_t k = 0; k < frames; ++k) {
+    if (k < c.reference_images.size())
+      write_png(file(fmt::format("frame-{}-reference.png", k)), to_rgba8_image(c.reference_images[k]));
+    if (k < c.engine_images.size()) write_png(file(fmt::format("frame-{}-engine.png", k)), to_rgba8_image(c.engine_images[k]));
+    if (k < c.pixels.size() && k < c.engine_images.size() && k < c.reference_images.size()) {
+      const Rgba8Image heat = difference_heatmap(c.engine_images[k], c.reference_images[k]);
+      if (heat.width == 0) continue;  // sizes differ: the diff said so
+      write_png(file(fmt::format("frame-{}-heatmap.png", k)), heat);
+      write_exr(file(fmt::format("frame-{}-difference.exr", k)), signed_difference(c.engine_images[k], c.reference_images[k]));
+    }
+  }
+  return written;
 }
 
 }  // namespace fl::conformance

@@ -6,6 +6,7 @@
 #include <ImfChannelList.h>
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
+#include <ImfInputFile.h>
 #include <ImfOutputFile.h>
 #include <png.h>
 #include <unistd.h>
@@ -44,6 +45,16 @@ struct PngWriter {
   }
 };
 
+struct PngReader {
+  png_structp png = nullptr;
+  png_infop info = nullptr;
+  FILE* fp = nullptr;
+  ~PngReader() {
+    if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
+    if (fp) std::fclose(fp);
+  }
+};
+
 }  // namespace
 
 Rgba8Image to_rgba8_image(const raster::Framebuffer& fb) {
@@ -66,6 +77,19 @@ FloatImage to_float_image(const raster::Framebuffer& fb) {
     if (fb.has_depth)
       for (int x = 0; x < fb.width; ++x) img.depth[dst + x] = float(fb.depth[src + x] / double(raster::kDepthMax));
   }
+  return img;
+}
+
+Rgba8Image to_rgba8_image(const Frame& frame) { return {frame.width, frame.height, frame.rgba}; }
+
+FloatImage to_float_image(const Frame& frame) {
+  FloatImage img;
+  img.width = frame.width;
+  img.height = frame.height;
+  img.rgba.resize(frame.rgba.size());
+  for (std::size_t i = 0; i < frame.rgba.size(); ++i) img.rgba[i] = frame.rgba[i] / raster::kColorMax;
+  img.depth.resize(frame.depth.size());
+  for (std::size_t i = 0; i < frame.depth.size(); ++i) img.depth[i] = float(frame.depth[i] / double(raster::kDepthMax));
   return img;
 }
 
@@ -141,6 +165,73 @@ void write_exr(const std::filesystem::path& file, const FloatImage& image) {
     throw std::runtime_error(file.string() + ": EXR encoding failed: " + e.what());
   }
   commit(tmp, file);
+}
+
+Rgba8Image read_png(const std::filesystem::path& file) {
+  PngReader r;
+  r.fp = std::fopen(file.c_str(), "rb");
+  if (!r.fp) throw std::runtime_error(file.string() + ": cannot open");
+  unsigned char sig[8];
+  if (std::fread(sig, 1, 8, r.fp) != 8 || png_sig_cmp(sig, 0, 8) != 0)
+    throw std::runtime_error(file.string() + ": not a PNG file");
+  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
+  r.info = r.png ? png_create_info_struct(r.png) : nullptr;
+  if (!r.png || !r.info) throw std::runtime_error(file.string() + ": libpng: out of memory");
+  std::vector<png_bytep> rows;
+  std::vector<uint8_t> top_first;
+  if (setjmp(png_jmpbuf(r.png))) throw std::runtime_error(file.string() + ": libpng could not decode it");
+  png_init_io(r.png, r.fp);
+  png_set_sig_bytes(r.png, 8);
+  png_read_info(r.png, r.info);
+  png_uint_32 w = 0, h = 0;
+  int bit_depth = 0, color_type = 0, interlace = 0;
+  png_get_IHDR(r.png, r.info, &w, &h, &bit_depth, &color_type, &interlace, nullptr, nullptr);
+  if (bit_depth != 8 || color_type != PNG_COLOR_TYPE_RGBA || interlace != PNG_INTERLACE_NONE)
+    throw std::runtime_error(file.string() + ": not a non-interlaced 8-bit RGBA PNG (bit depth " +
+                             std::to_string(bit_depth) + ", colour type " + std::to_string(color_type) +
+                             ", interlace " + std::to_string(interlace) + ")");
+  top_first.resize(static_cast<std::size_t>(w) * h * 4);
+  for (png_uint_32 y = 0; y < h; ++y) rows.push_back(top_first.data() + static_cast<std::size_t>(y) * w * 4);
+  png_read_image(r.png, rows.data());
+  png_read_end(r.png, nullptr);
+  Rgba8Image img{static_cast<int>(w), static_cast<int>(h), std::vector<uint8_t>(top_first.size())};
+  for (png_uint_32 y = 0; y < h; ++y)  // PNG row y is image row h - 1 - y
+    std::copy_n(rows[y], static_cast<std::size_t>(w) * 4, img.rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4);
+  return img;
+}
+
+FloatImage read_exr(const std::filesystem::path& file) {
+  FloatImage img;
+  try {
+    Imf::InputFile in(file.c_str());
+    const Imath::Box2i dw = in.header().dataWindow();
+    img.width = dw.max.x - dw.min.x + 1;
+    img.height = dw.max.y - dw.min.y + 1;
+    const std::size_t w = static_cast<std::size_t>(img.width);
+    img.rgba.assign(w * img.height * 4, 0.0f);
+    const bool has_z = in.header().channels().findChannel("Z") != nullptr;
+    if (has_z) img.depth.assign(w * img.height, 0.0f);
+    // Row dw.min.y (the top) goes to image row height - 1: the base points at the last row, and
+    // the y stride is negative, offset by the data window's origin.
+    const std::ptrdiff_t px = 4 * sizeof(float), row = -static_cast<std::ptrdiff_t>(w) * px;
+    const std::size_t last = static_cast<std::size_t>(img.height - 1) * w;
+    auto base = [&](float* p, std::ptrdiff_t xs, std::ptrdiff_t ys) {
+      return reinterpret_cast<char*>(p) - dw.min.x * xs - dw.min.y * ys;
+    };
+    Imf::FrameBuffer fb;
+    const char* names[] = {"R", "G", "B", "A"};
+    for (int c = 0; c < 4; ++c)
+      fb.insert(names[c], Imf::Slice(Imf::FLOAT, base(img.rgba.data() + last * 4 + c, px, row), px, row));
+    if (has_z) {
+      const std::ptrdiff_t zrow = -static_cast<std::ptrdiff_t>(w * sizeof(float));
+      fb.insert("Z", Imf::Slice(Imf::FLOAT, base(img.depth.data() + last, sizeof(float), zrow), sizeof(float), zrow));
+    }
+    in.setFrameBuffer(fb);
+    in.readPixels(dw.min.y, dw.max.y);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file.string() + ": cannot read as OpenEXR: " + e.what());
+  }
+  return img;
 }
 
 }  // namespace fl::conformance

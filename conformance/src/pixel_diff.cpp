@@ -5,8 +5,36 @@
 #include <cstdlib>
 
 #include "fixedlight/conformance/tolerance.h"
+#include "fixedlight/raster/raster_constants.h"
 
 namespace fl::conformance {
+
+namespace {
+
+// One pixel of both frames: the engine's at (x, y) in GL window coordinates, the reference's.
+struct PixelPair {
+  std::size_t engine_index, reference_index;  // into the engine's (y down) and the reference's (y up) buffers
+  const uint8_t* engine;
+  const uint8_t* reference;
+  const uint8_t* engine_background;
+  bool engine_drew;
+  int max_lsb = 0;
+  bool drawn_by_one_only() const {
+    const bool reference_drew = !std::equal(reference, reference + 4, engine_background);
+    return engine_drew != reference_drew;
+  }
+};
+
+PixelPair pixel_pair(const raster::Framebuffer& e, const Frame& r, int x, int y) {
+  const std::size_t ei = e.index(x, r.height - 1 - y), ri = static_cast<std::size_t>(y) * r.width + x;
+  PixelPair p{ei, ri, &e.rgba8[ei * 4], &r.rgba[ri * 4], &e.background[ei * 4], e.writes[ei] > 0};
+  for (int k = 0; k < 4; ++k) p.max_lsb = std::max(p.max_lsb, std::abs(int(p.engine[k]) - int(p.reference[k])));
+  return p;
+}
+
+bool same_size(const raster::Framebuffer& e, const Frame& r) { return e.width == r.width && e.height == r.height; }
+
+}  // namespace
 
 bool PixelDiff::pass() const {
   return identical_share() >= kPixelIdenticalShare.value && max_lsb() <= kPixelMaxLsb.value &&
@@ -23,7 +51,7 @@ std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engin
     d.frame = static_cast<int>(f);
     d.width = r.width;
     d.height = r.height;
-    if (e.width != r.width || e.height != r.height) {
+    if (!same_size(e, r)) {
       out.push_back(d);
       continue;
     }
@@ -31,34 +59,23 @@ std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engin
     int worst = -1;
     int64_t worst_dz = -1;
     for (int y = 0; y < r.height; ++y) {
-      const int yd = r.height - 1 - y;  // the engine's row for GL row y
       for (int x = 0; x < r.width; ++x) {
-        const std::size_t ei = e.index(x, yd), ri = static_cast<std::size_t>(y) * r.width + x;
-        const uint8_t* ep = &e.rgba8[ei * 4];
-        const uint8_t* rp = &r.rgba[ri * 4];
+        const PixelPair pp = pixel_pair(e, r, x, y);
         ++d.pixels;
-        int m = 0;
-        for (int k = 0; k < 4; ++k) {
-          const int dk = std::abs(int(ep[k]) - int(rp[k]));
-          d.max_diff[k] = std::max(d.max_diff[k], dk);
-          m = std::max(m, dk);
-        }
+        for (int k = 0; k < 4; ++k) d.max_diff[k] = std::max(d.max_diff[k], std::abs(int(pp.engine[k]) - int(pp.reference[k])));
+        const int m = pp.max_lsb;
         if (m == 0) ++d.identical;
         if (m <= 1) ++d.within_one;
-        if (m > 0) {
-          const bool engine_drew = e.writes[ei] > 0;
-          const bool reference_drew = !std::equal(rp, rp + 4, &e.background[ei * 4]);
-          if (engine_drew != reference_drew) ++d.coverage_mismatches;
-        }
+        if (m > 0 && pp.drawn_by_one_only()) ++d.coverage_mismatches;
         if (m > worst) {
           worst = m;
           d.worst_x = x;
           d.worst_y = y;
-          std::copy(ep, ep + 4, d.worst_engine);
-          std::copy(rp, rp + 4, d.worst_reference);
+          std::copy(pp.engine, pp.engine + 4, d.worst_engine);
+          std::copy(pp.reference, pp.reference + 4, d.worst_reference);
         }
         if (d.has_depth) {
-          const uint32_t ez = e.depth[ei], rz = r.depth[ri];
+          const uint32_t ez = e.depth[pp.engine_index], rz = r.depth[pp.reference_index];
           if (ez == rz) ++d.depth_identical;
           const int64_t dz = std::llabs(int64_t(ez) - int64_t(rz));
           d.max_depth_diff = std::max<uint32_t>(d.max_depth_diff, static_cast<uint32_t>(dz));
@@ -75,6 +92,51 @@ std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engin
     out.push_back(d);
   }
   return out;
+}
+
+Rgba8Image difference_heatmap(const raster::Framebuffer& e, const Frame& r) {
+  Rgba8Image img;
+  if (!same_size(e, r)) return img;
+  img.width = r.width;
+  img.height = r.height;
+  img.rgba.assign(r.rgba.size(), 255);
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const PixelPair pp = pixel_pair(e, r, x, y);
+      const bool depth_differs = e.has_depth && !r.depth.empty() && e.depth[pp.engine_index] != r.depth[pp.reference_index];
+      uint8_t* out = &img.rgba[pp.reference_index * 4];
+      if (pp.max_lsb == 0 && !depth_differs) {
+        const int luma = (54 * pp.reference[0] + 183 * pp.reference[1] + 19 * pp.reference[2]) >> 8;
+        out[0] = out[1] = out[2] = static_cast<uint8_t>(luma / 4);
+      } else if (pp.max_lsb == 0) {
+        out[0] = 0, out[1] = out[2] = 255;
+      } else if (pp.drawn_by_one_only()) {
+        out[0] = 255, out[1] = 0, out[2] = 255;
+      } else if (pp.max_lsb == 1) {
+        out[0] = out[1] = 255, out[2] = 0;
+      } else {
+        out[0] = static_cast<uint8_t>(std::min(255, 128 + 4 * pp.max_lsb)), out[1] = out[2] = 0;
+      }
+    }
+  return img;
+}
+
+FloatImage signed_difference(const raster::Framebuffer& e, const Frame& r) {
+  FloatImage img;
+  if (!same_size(e, r)) return img;
+  img.width = r.width;
+  img.height = r.height;
+  img.rgba.resize(r.rgba.size());
+  const bool depth = e.has_depth && !r.depth.empty();
+  if (depth) img.depth.resize(r.depth.size());
+  for (int y = 0; y < r.height; ++y)
+    for (int x = 0; x < r.width; ++x) {
+      const PixelPair pp = pixel_pair(e, r, x, y);
+      const std::size_t ri = pp.reference_index;
+      for (int k = 0; k < 4; ++k) img.rgba[ri * 4 + k] = float(int(pp.engine[k]) - int(pp.reference[k])) / raster::kColorMax;
+      if (depth) img.depth[ri] = float((double(e.depth[pp.engine_index]) - double(r.depth[ri])) / raster::kDepthMax);
+    }
+  return img;
 }
 
 }  // namespace fl::conformance

@@ -31,6 +31,14 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
   return out;
 }
 
+namespace {
+
+std::string report_stem(const SceneComparison& c) {
+  return fmt::format("{}.{}", std::filesystem::path(c.scene_name).stem().string(), driver_name(c.driver));
+}
+
+}  // namespace
+
 RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
                       const std::function<void(const SceneComparison&, std::size_t, std::size_t)>& progress) {
   RunSummary s;
@@ -40,8 +48,20 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
       CompareOptions o;
       o.driver = d;
       o.time_limit_seconds = options.time_limit_seconds;
+      o.keep_images = !options.report_dir.empty();
       s.results.push_back(compare_scene(scene, o));
-      const SceneComparison& c = s.results.back();
+      SceneComparison& c = s.results.back();
+      // Pictures for every comparison that did not pass, written now so that the frames of a
+      // whole run are never held at once.
+      if (o.keep_images && c.verdict != Verdict::Pass) {
+        try {
+          write_comparison_report(options.report_dir / "scenes" / report_stem(c), c);
+        } catch (const std::exception& e) {
+          s.report_errors.push_back(e.what());
+        }
+      }
+      c.engine_images.clear();
+      c.reference_images.clear();
       switch (c.verdict) {
         case Verdict::Pass: ++s.passed; break;
         case Verdict::Fail: ++s.failed; break;
@@ -75,8 +95,7 @@ void write_report(const std::filesystem::path& dir, const RunSummary& s) {
   for (const SceneComparison& c : s.results) {
     const nlohmann::json j = comparison_json(c);
     all.push_back(j);
-    const std::string stem = std::filesystem::path(c.scene_name).stem().string();
-    write_file_atomically(dir / fmt::format("{}.{}.json", stem, driver_name(c.driver)), j.dump(2) + "\n");
+    write_file_atomically(dir / (report_stem(c) + ".json"), j.dump(2) + "\n");
   }
   nlohmann::json summary;
   summary["passed"] = s.passed;

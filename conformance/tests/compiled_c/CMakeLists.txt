@@ -81,7 +81,7 @@ add_executable(conformance_compiled_c
   ${fl_cc_sources})
 target_include_directories(conformance_compiled_c PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(conformance_compiled_c PRIVATE
-  fl_conformance fl_scenes fl_catch_main PkgConfig::OSMESA PNG::PNG ${CMAKE_DL_LIBS})
+  fl_conformance fl_scenes fl_catch_main PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 # The scenes as C99 exactly as the promise says (gcc -std=c99, not gnu99). An implicit declaration
 # or a wrong pointer type would silently change what the program passes to GL: make those errors.
 # Scenes may declare arrays they never use.

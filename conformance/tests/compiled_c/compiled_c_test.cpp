@@ -9,7 +9,6 @@
 //    every frame K, read back with libpng, against the reference's frame K.
 #include <catch2/catch.hpp>
 #include <fcntl.h>
-#include <png.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -28,6 +27,7 @@
 #include <vector>
 
 #include "compiled_scene.h"
+#include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/scenes/parser.h"
 
@@ -253,52 +253,6 @@ ChildResult run_child(const std::vector<std::string>& args, const fs::path& log)
   return r;
 }
 
-struct PngRead {
-  png_structp png = nullptr;
-  png_infop info = nullptr;
-  FILE* fp = nullptr;
-  ~PngRead() {
-    if (png) png_destroy_read_struct(&png, info ? &info : nullptr, nullptr);
-    if (fp) std::fclose(fp);
-  }
-};
-
-// Reads an 8-bit RGBA PNG into a frame (row 0 at the bottom, as OSMesa holds it); "" or an error.
-std::string read_png_rgba8(const fs::path& file, fc::Frame* out) {
-  PngRead r;
-  r.fp = std::fopen(file.c_str(), "rb");
-  if (!r.fp) return "cannot open " + file.string();
-  unsigned char sig[8];
-  if (std::fread(sig, 1, 8, r.fp) != 8 || png_sig_cmp(sig, 0, 8) != 0) return file.string() + " is not a PNG file";
-  r.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
-  r.info = r.png ? png_create_info_struct(r.png) : nullptr;
-  if (!r.png || !r.info) return "libpng: out of memory";
-  std::vector<png_bytep> rows;
-  std::vector<uint8_t> top_first;
-  if (setjmp(png_jmpbuf(r.png))) return file.string() + ": libpng could not decode it";
-  png_init_io(r.png, r.fp);
-  png_set_sig_bytes(r.png, 8);
-  png_read_info(r.png, r.info);
-  png_uint_32 w = 0, h = 0;
-  int bit_depth = 0, color_type = 0, interlace = 0;
-  png_get_IHDR(r.png, r.info, &w, &h, &bit_depth, &color_type, &interlace, nullptr, nullptr);
-  if (bit_depth != 8 || color_type != PNG_COLOR_TYPE_RGBA || interlace != PNG_INTERLACE_NONE)
-    return file.string() + ": not a non-interlaced 8-bit RGBA PNG (bit depth " + std::to_string(bit_depth) +
-           ", colour type " + std::to_string(color_type) + ", interlace " + std::to_string(interlace) + ")";
-  top_first.resize(static_cast<std::size_t>(w) * h * 4);
-  for (png_uint_32 y = 0; y < h; ++y) rows.push_back(top_first.data() + static_cast<std::size_t>(y) * w * 4);
-  png_read_image(r.png, rows.data());
-  png_read_end(r.png, nullptr);
-  out->width = static_cast<int>(w);
-  out->height = static_cast<int>(h);
-  out->rgba.resize(top_first.size());
-  for (png_uint_32 y = 0; y < h; ++y)  // PNG row y is frame row h - 1 - y
-    std::memcpy(out->rgba.data() + static_cast<std::size_t>(h - 1 - y) * w * 4, rows[y],
-                static_cast<std::size_t>(w) * 4);
-  out->depth.clear();
-  return {};
-}
-
 std::string file_stem_for(const CompiledScene& cs) {
   std::string s = cs.name;
   for (char& c : s)
@@ -324,8 +278,12 @@ void check_render_png(const CompiledScene& cs) {
     const ChildResult child = run_child(args, dir / (stem + ".log"));
     FL_REQUIRE(child.exit_code == 0, command << " exited with " << child.exit_code << ":\n" << child.output);
     fc::Frame image;
-    const std::string error = read_png_rgba8(png, &image);
-    FL_REQUIRE(error.empty(), command << ": " << error);
+    try {
+      const fc::Rgba8Image read = fc::read_png(png);
+      image = {read.width, read.height, read.rgba, {}};
+    } catch (const std::exception& e) {
+      FL_REQUIRE(false, command << ": " << e.what());
+    }
     const std::string d = frame_difference(image, ref.frames[k], "the PNG", "the reference", false);
     FL_CHECK(d.empty(), cs.name << " frame " << k << ": " << command << " wrote other pixels than the reference's frame: "
                                      << d);

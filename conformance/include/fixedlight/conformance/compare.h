@@ -22,6 +22,8 @@ struct CompareOptions {
   // lighting::Variation bits for the engine: to explore how a reference quirk explains a
   // difference (`fixedlight compare --variation NAME`); never set by the conformance runner.
   uint32_t variations = 0;
+  // Keep both backends' frames in the comparison, for write_comparison_report.
+  bool keep_images = false;
 };
 
 enum class Verdict { Pass, Fail, KnownDefect, Error };
@@ -47,11 +49,22 @@ struct SceneComparison {
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
   Verdict verdict = Verdict::Error;
   std::string reason;                        // one line: why this verdict
+  // With CompareOptions::keep_images: the frames the pixel diff compared (the engine's are those
+  // of its llvmpipe-program run against llvmpipe, of the plain float run against softpipe).
+  std::vector<raster::Framebuffer> engine_images;
+  std::vector<Frame> reference_images;
 };
 
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options);
 
 void print_comparison(std::ostream& os, const SceneComparison& c);
 nlohmann::json comparison_json(const SceneComparison& c);
+
+// Writes into `dir` (created if missing) comparison.txt and comparison.json, and per frame K
+// frame-K-reference.png and frame-K-engine.png (RGBA8, top row first), and, where the pixels
+// were compared, frame-K-heatmap.png (difference_heatmap) and frame-K-difference.exr
+// (signed_difference). Returns the files written; throws std::runtime_error naming a file that
+// could not be written (each file is written whole or not at all).
+std::vector<std::filesystem::path> write_comparison_report(const std::filesystem::path& dir, const SceneComparison& c);
 
 }  // namespace fl::conformance

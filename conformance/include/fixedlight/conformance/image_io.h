@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "fixedlight/conformance/reference.h"
 #include "fixedlight/raster/rasterizer.h"
 
 namespace fl::conformance {
@@ -28,10 +29,20 @@ struct FloatImage {
 // and the colour before quantisation (plus depth as z in [0, 1]) in float.
 Rgba8Image to_rgba8_image(const raster::Framebuffer& fb);
 FloatImage to_float_image(const raster::Framebuffer& fb);
+// A reference frame (already row 0 at the bottom) as images: its bytes, and bytes / 255 with
+// depth / (2^24 - 1) in float.
+Rgba8Image to_rgba8_image(const Frame& frame);
+FloatImage to_float_image(const Frame& frame);
 
 // Throw std::runtime_error naming the file on failure; nothing is left behind then.
 void write_png(const std::filesystem::path& file, const Rgba8Image& image);
 void write_exr(const std::filesystem::path& file, const FloatImage& image);
+
+// Reading back (tests, tools): a non-interlaced 8-bit RGBA PNG, and an EXR's R, G, B, A (and Z
+// when present) float channels; both as images with row 0 at the bottom. Throw
+// std::runtime_error naming the file and what is wrong with it.
+Rgba8Image read_png(const std::filesystem::path& file);
+FloatImage read_exr(const std::filesystem::path& file);
 
 // Writes bytes to `file` through a temporary file and a rename.
 void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/raster/rasterizer.h"
 
@@ -16,7 +17,9 @@ struct PixelDiff {
   uint64_t identical = 0;            // all four channels equal
   uint64_t within_one = 0;           // every channel within 1 LSB (identical ones included)
   int max_diff[4] = {0, 0, 0, 0};    // per channel, LSB
-  uint64_t coverage_mismatches = 0;  // differing pixels drawn by one backend only
+  // Differing pixels drawn by one backend only. The engine counts its fragments; the reference
+  // is taken to have drawn a pixel when it differs from the colour of the last clear.
+  uint64_t coverage_mismatches = 0;
   // The worst pixel (largest channel difference), in GL window coordinates (y up).
   int worst_x = -1, worst_y = -1;
   uint8_t worst_engine[4] = {0, 0, 0, 0}, worst_reference[4] = {0, 0, 0, 0};
@@ -37,5 +40,23 @@ struct PixelDiff {
 
 // Frame by frame; a differing frame count is reported by the caller.
 std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engine, const std::vector<Frame>& reference);
+
+// What one pixel's difference is, worst first as the heatmap shows it.
+enum class PixelClass : uint8_t {
+  Identical,         // colour and depth equal
+  DepthOnly,         // colour equal, depth differs
+  WithinOneLsb,      // every channel within 1 LSB
+  Beyond,            // some channel off by 2 LSB or more
+  CoverageMismatch,  // drawn by one backend only
+};
+
+// The heatmap of a frame (row 0 at the bottom): identical pixels as a dim grey copy of the
+// reference's luminance, depth-only differences cyan, 1 LSB yellow, more red (brighter for larger
+// differences), coverage mismatches magenta. Frames of different sizes give an empty image.
+Rgba8Image difference_heatmap(const raster::Framebuffer& engine, const Frame& reference);
+
+// The signed difference engine - reference per pixel, in float: RGBA in units of 1/255 of full
+// scale (so +-1 LSB is +-1/255) and Z in units of the full depth range.
+FloatImage signed_difference(const raster::Framebuffer& engine, const Frame& reference);
 
 }  // namespace fl::conformance

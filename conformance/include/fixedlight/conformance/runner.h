@@ -14,7 +14,9 @@ namespace fl::conformance {
 struct RunnerOptions {
   std::vector<Driver> drivers{Driver::Llvmpipe};
   double time_limit_seconds = 120.0;
-  std::filesystem::path report_dir;  // empty: no report
+  // The report folder (empty: none). Comparisons that do not pass get their pictures there as
+  // they finish (scenes/<scene>.<driver>/, see write_comparison_report); write_report adds the rest.
+  std::filesystem::path report_dir;
 };
 
 // Expands folders into their *.scn files (sorted), keeps files as given; throws on a path that
@@ -24,7 +26,8 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
 struct RunSummary {
   std::vector<SceneComparison> results;
   std::size_t passed = 0, failed = 0, known_defects = 0, errors = 0;
-  bool ok() const { return failed == 0 && errors == 0; }
+  std::vector<std::string> report_errors;  // report files that could not be written
+  bool ok() const { return failed == 0 && errors == 0 && report_errors.empty(); }
 };
 
 // Runs every scene under every driver; `progress` is called after each comparison.
