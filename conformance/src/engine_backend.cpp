@@ -3,6 +3,8 @@
 
 #include <GL/gl.h>
 
+#include "fixedlight/raster/raster_constants.h"
+
 namespace fl::conformance {
 namespace {
 
@@ -49,7 +51,9 @@ float ubyte_color(int64_t u) {
 
 template <Arithmetic A>
 EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions& options)
-    : machine_(scene.window_width, scene.window_height), feedback_(scene.window_height), options_(options) {
+    : machine_(scene.window_width, scene.window_height),
+      feedback_(scene.window_height, A == Arithmetic::Float && options.llvmpipe_program && raster::reference_uses_fma()),
+      options_(options) {
   machine_.set_variations(options.variations);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());

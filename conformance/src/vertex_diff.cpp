@@ -112,7 +112,9 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
                                   std::fabs(p.engine.window.y - p.reference.window.y));
       const double dz = std::fabs(p.engine.window.z - p.reference.window.z);
       const double z_bound = mode == Arithmetic::Spec ? kSpecWindowZ.value : kWindowZ.value;
-      if (!(p.position_error <= kWindowXY.value) || !(dz <= z_bound)) bad = true;
+      const bool z_fused_ulp = mode == Arithmetic::Float && driver == Driver::Llvmpipe &&
+                               ulp_distance(float(p.engine.window.z), p.reference.window.z) <= kWindowZUlpsLlvmpipe.value;
+      if (!(p.position_error <= kWindowXY.value) || !(dz <= z_bound || z_fused_ulp)) bad = true;
       if (diff.vertices == 1 || p.position_error > diff.worst_position.position_error) diff.worst_position = p;
       if (diff.vertices == 1 ||
           dz > std::fabs(diff.worst_depth.engine.window.z - double(diff.worst_depth.reference.window.z)))

@@ -80,7 +80,7 @@ template <Arithmetic A>
 void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
   const DenormalsAreZero fp_env(A == Arithmetic::Float);  // the draw pipeline runs under FTZ/DAZ
   const RasterState& r = d.raster;
-  std::vector<PostVertex<T>> verts = post_vertices<A>(d, framebuffer_height_, /*clamp_colors=*/false);
+  std::vector<PostVertex<T>> verts = post_vertices<A>(d, framebuffer_height_, /*clamp_colors=*/false, fused_viewport_);
   const auto vp = viewport_transform<A>(r, framebuffer_height_);
   const bool flat = r.shade_model == GL_FLAT;
   const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;

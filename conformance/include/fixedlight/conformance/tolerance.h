@@ -50,6 +50,13 @@ inline constexpr Bound kWindowZ{
     "window z", 1.0 / (2.0 * 16777215.0),
     "half of one step of the 24-bit depth buffer"};
 
+// llvmpipe's draw JIT fuses the viewport multiply-add (fmuladd) on an FMA CPU; the float mode
+// rounds the product first, as softpipe's C code does. With a depth range whose half-width is not
+// a power of two the last bit of z can differ, and in [0.5, 1) one float ulp is a full depth step.
+inline constexpr Bound kWindowZUlpsLlvmpipe{
+    "window z, float mode vs llvmpipe (ulps)", 1.0,
+    "llvmpipe fuses the viewport multiply-add; the float mode follows softpipe's unfused C code"};
+
 // ---- vertices: engine `spec` mode (double) against the reference ----------------------------
 
 // The reference computes window z in float: in [0.5, 1) one float ulp is 2^-24, one step of the

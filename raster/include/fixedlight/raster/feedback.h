@@ -46,7 +46,10 @@ template <Arithmetic A>
 class FeedbackEmitter {
  public:
   using T = Scalar<A>;
-  explicit FeedbackEmitter(int framebuffer_height) : framebuffer_height_(framebuffer_height) {}
+  // `fused_viewport`: original vertices get the viewport multiply-add fused, as llvmpipe's draw
+  // JIT computes them on an FMA CPU (feedback through llvmpipe runs the same vertex code).
+  explicit FeedbackEmitter(int framebuffer_height, bool fused_viewport = false)
+      : framebuffer_height_(framebuffer_height), fused_viewport_(fused_viewport) {}
   void pass_through(float value);
   void draw(const ProcessedDraw<A>& d);
   const std::vector<FeedbackItem<T>>& items() const { return items_; }
@@ -55,6 +58,7 @@ class FeedbackEmitter {
  private:
   void emit_vertex(FeedbackItem<T>& item, const PostVertex<T>& v, const Vec4<T>* other_face = nullptr) const;
   int framebuffer_height_;
+  bool fused_viewport_;
   bool reset_pending_ = false;
   std::vector<FeedbackItem<T>> items_;
 };
