@@ -83,8 +83,9 @@ GLError EngineBackend<A>::take_error(bool inside_begin_end) {
 
 namespace {
 
-// Whether vbo appends an immediate-mode primitive of `mode` to one of `count` vertices.
-bool mergeable(uint32_t mode, std::size_t count) {
+// vbo_merge_draws: a primitive can have the next one of its mode appended when it holds whole
+// primitives of an independent mode.
+bool accepts_appending(uint32_t mode, std::size_t count) {
   switch (mode) {
     case GL_POINTS: return true;
     case GL_LINES: return count % 2 == 0;
@@ -94,6 +95,18 @@ bool mergeable(uint32_t mode, std::size_t count) {
   }
 }
 
+bool independent(uint32_t mode) {
+  return mode == GL_POINTS || mode == GL_LINES || mode == GL_TRIANGLES || mode == GL_QUADS;
+}
+
+// vbo_try_prim_conversion: a 2-vertex line strip is a line, a 3-vertex strip or fan a triangle
+// (same vertices in the same order, so only merging sees the difference).
+uint32_t converted_mode(uint32_t mode, std::size_t count) {
+  if (mode == GL_LINE_STRIP && count == 2) return GL_LINES;
+  if ((mode == GL_TRIANGLE_STRIP || mode == GL_TRIANGLE_FAN) && count == 3) return GL_TRIANGLES;
+  return mode;
+}
+
 template <Arithmetic A>
 void append(raster::ProcessedDraw<A>& to, const raster::ProcessedDraw<A>& from) {
   to.clip.insert(to.clip.end(), from.clip.begin(), from.clip.end());
@@ -101,19 +114,180 @@ void append(raster::ProcessedDraw<A>& to, const raster::ProcessedDraw<A>& from) 
   to.stream_index.insert(to.stream_index.end(), from.stream_index.begin(), from.stream_index.end());
 }
 
+// How a call meets vbo's flushes (VboModel), from the Mesa 22.3 entry points.
+enum class VboEffect : uint8_t {
+  Attribute,  // glVertex/glNormal/glColor/glMaterial/glArrayElement: vbo attributes
+  Begin,
+  End,
+  Always,     // FLUSH_VERTICES before any check (glClear, glRotate, glTranslate, glScale,
+              // glLoadIdentity), FLUSH_FOR_DRAW (glDrawArrays, glDrawElements), frame ends
+  IfChanged,  // setters that return early when the state would not change
+  Never,      // glClearColor, glClearDepth, glMatrixMode, glPushMatrix, client arrays, GLUT set-up
+};
+
+VboEffect vbo_effect(Fn fn) {
+  switch (fn) {
+    case Fn::Vertex2f: case Fn::Vertex2d: case Fn::Vertex3f: case Fn::Vertex3d: case Fn::Vertex4f:
+    case Fn::Vertex4d: case Fn::Vertex2fv: case Fn::Vertex2dv: case Fn::Vertex3fv: case Fn::Vertex3dv:
+    case Fn::Vertex4fv: case Fn::Vertex4dv: case Fn::Normal3f: case Fn::Normal3d: case Fn::Normal3fv:
+    case Fn::Normal3dv: case Fn::Color3f: case Fn::Color3d: case Fn::Color3ub: case Fn::Color4f:
+    case Fn::Color4d: case Fn::Color4ub: case Fn::Color3fv: case Fn::Color3dv: case Fn::Color3ubv:
+    case Fn::Color4fv: case Fn::Color4dv: case Fn::Color4ubv: case Fn::Materialf: case Fn::Materiali:
+    case Fn::Materialfv: case Fn::Materialiv: case Fn::ArrayElement:
+      return VboEffect::Attribute;
+    case Fn::Begin: return VboEffect::Begin;
+    case Fn::End: return VboEffect::End;
+    case Fn::Clear: case Fn::LoadIdentity: case Fn::Rotatef: case Fn::Rotated: case Fn::Translatef:
+    case Fn::Translated: case Fn::Scalef: case Fn::Scaled: case Fn::DrawArrays: case Fn::DrawElements:
+    case Fn::Flush: case Fn::Finish: case Fn::glutSwapBuffers:
+      return VboEffect::Always;
+    case Fn::ClearColor: case Fn::ClearDepth: case Fn::MatrixMode: case Fn::PushMatrix:
+    case Fn::VertexPointer: case Fn::NormalPointer: case Fn::ColorPointer: case Fn::EnableClientState:
+    case Fn::DisableClientState: case Fn::glutInitWindowSize: case Fn::glutInitDisplayMode:
+      return VboEffect::Never;
+    default:
+      return VboEffect::IfChanged;  // lights, light model, colour material, enables, raster state,
+                                    // viewport, depth range, glLoadMatrix/glMultMatrix/glPopMatrix,
+                                    // glFrustum/glOrtho (after their checks)
+  }
+}
+
+// The components a glVertex/glColor call stores.
+int vertex_components(Fn fn) {
+  switch (fn) {
+    case Fn::Vertex2f: case Fn::Vertex2d: case Fn::Vertex2fv: case Fn::Vertex2dv: return 2;
+    case Fn::Vertex4f: case Fn::Vertex4d: case Fn::Vertex4fv: case Fn::Vertex4dv: return 4;
+    default: return 3;
+  }
+}
+bool is_vertex(Fn fn) { return fn >= Fn::Vertex2f && fn <= Fn::Vertex4dv; }
+bool is_normal(Fn fn) { return fn >= Fn::Normal3f && fn <= Fn::Normal3dv; }
+int color_components(Fn fn) {
+  switch (fn) {
+    case Fn::Color3f: case Fn::Color3d: case Fn::Color3ub: case Fn::Color3fv: case Fn::Color3dv:
+    case Fn::Color3ubv:
+      return 3;
+    case Fn::Color4f: case Fn::Color4d: case Fn::Color4ub: case Fn::Color4fv: case Fn::Color4dv:
+    case Fn::Color4ubv:
+      return 4;
+    default: return 0;
+  }
+}
+
 }  // namespace
+
+template <Arithmetic A>
+struct EngineBackend<A>::StateBefore {
+  bool outside_begin_end = true;
+  std::optional<lighting::LightingState> lighting;  // captured for VboEffect::IfChanged
+  raster::RasterState raster;
+  Mat4<Scalar<A>> modelview, projection;  // the elements only, as Mesa's memcmp of GLmatrix::m
+};
+
+template <Arithmetic A>
+void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& arrays, StateBefore* before) {
+  const auto& m = machine_;
+  const bool inside = m.inside_begin_end();
+  before->outside_begin_end = !inside;
+  switch (vbo_effect(c.fn)) {
+    case VboEffect::Attribute: {
+      auto attribute = [&](VboModel::Attribute a, int components) {
+        if (vbo_.attribute(a, components, inside)) flush_pending();
+      };
+      if (is_vertex(c.fn)) {
+        if (!inside) break;  // a vertex outside glBegin/glEnd draws nothing
+        attribute(VboModel::kPosition, vertex_components(c.fn));
+        vbo_.vertex();
+      } else if (is_normal(c.fn)) {
+        attribute(VboModel::kNormal, 3);
+      } else if (const int n = color_components(c.fn)) {
+        attribute(VboModel::kColor, n);
+      } else if (c.fn == Fn::ArrayElement) {
+        if (m.normal_array().enabled) attribute(VboModel::kNormal, 3);
+        if (m.color_array().enabled) attribute(VboModel::kColor, m.color_array().size);
+        if (inside && m.vertex_array().enabled) {
+          attribute(VboModel::kPosition, m.vertex_array().size);
+          vbo_.vertex();
+        }
+      } else {
+        // glMaterial: one attribute per (property, face) it writes; none when GL rejects it.
+        lighting::MaterialUpdate u;
+        const auto face = static_cast<uint32_t>(c.args[0].integer), pname = static_cast<uint32_t>(c.args[1].integer);
+        GLError e = GLError::NoError;
+        if (c.fn == Fn::Materialf || c.fn == Fn::Materiali) {
+          const float v = c.fn == Fn::Materialf ? float(c.args[2].real) : float(c.args[2].integer);
+          e = lighting::material_fv(m.lighting(), face, pname, std::span<const float>(&v, 1), &u);
+        } else if (c.fn == Fn::Materialfv) {
+          e = lighting::material_fv(m.lighting(), face, pname, typed<float>(c.args[2], arrays), &u);
+        } else {
+          e = lighting::material_iv<float>(m.lighting(), face, pname, typed<int32_t>(c.args[2], arrays), &u);
+        }
+        if (e != GLError::NoError) break;
+        for (int bit = 0; bit < 2 * lighting::kMaterialProperties; ++bit) {
+          if (!(u.mask & (1u << bit))) continue;
+          const auto property = static_cast<lighting::MaterialProperty>(bit / 2);
+          const int components = property == lighting::MaterialProperty::Shininess      ? 1
+                                 : property == lighting::MaterialProperty::ColorIndexes ? 3
+                                                                                        : 4;
+          attribute(static_cast<VboModel::Attribute>(VboModel::kMaterial + bit), components);
+        }
+      }
+      break;
+    }
+    case VboEffect::Always:
+      if (!inside) vbo_flush();
+      break;
+    case VboEffect::IfChanged:
+      if (!inside) {
+        before->lighting = m.lighting();
+        before->raster = m.raster();
+        before->modelview = m.modelview().m();
+        before->projection = m.projection().m();
+      }
+      break;
+    default:
+      break;
+  }
+}
+
+template <Arithmetic A>
+void EngineBackend<A>::vbo_after(const Call& c, const StateBefore& before, GLError error) {
+  const auto& m = machine_;
+  switch (vbo_effect(c.fn)) {
+    case VboEffect::Begin:
+      if (error == GLError::NoError && vbo_.begin()) flush_pending();
+      break;
+    case VboEffect::End:
+      if (error == GLError::NoError) vbo_.end();
+      break;
+    case VboEffect::IfChanged: {
+      if (!before.lighting) break;
+      const bool changed = !(*before.lighting == m.lighting()) || !(before.raster == m.raster()) ||
+                           !(before.modelview == m.modelview().m()) || !(before.projection == m.projection().m());
+      if (changed) vbo_flush();
+      break;
+    }
+    default:
+      break;
+  }
+}
 
 template <Arithmetic A>
 void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path) {
   if (!d) return;
   feedback_.draw(*d);
   if (rasterizer_) {
-    if (path == raster::DrawPath::Immediate && mergeable(d->mode, d->size())) {
-      if (pending_ && pending_->mode == d->mode && mergeable(d->mode, pending_->size())) {
-        append(*pending_, *d);
+    if (path == raster::DrawPath::Immediate) {
+      raster::ProcessedDraw<A> prim = *d;
+      prim.mode = converted_mode(prim.mode, prim.size());
+      if (pending_ && pending_->mode == prim.mode && accepts_appending(pending_->mode, pending_->size())) {
+        append(*pending_, prim);
       } else {
         flush_pending();
-        pending_ = *d;
+        if (independent(prim.mode))
+          pending_ = std::move(prim);  // the next primitive may be appended
+        else
+          rasterizer_->draw(prim, path);
       }
     } else {
       flush_pending();
@@ -132,9 +306,10 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   const auto f = [&](int i) { return static_cast<float>(c.args[i].real); };
   std::optional<raster::ProcessedDraw<A>> drawn_out;
   raster::DrawPath path = raster::DrawPath::Immediate;
-  // Anything but the next glBegin of the same mode, or a call inside glBegin/glEnd, ends vbo's
-  // merging of immediate-mode primitives.
-  if (pending_ && !m.inside_begin_end() && !(c.fn == Fn::Begin && u(0) == pending_->mode)) flush_pending();
+  StateBefore before;
+  vbo_before(c, arrays, &before);
+  const GLError error_before = error_;
+  error_ = GLError::NoError;
   switch (c.fn) {
     // ---- lighting
     case Fn::Materialf: record(m.material_f(u(0), u(1), f(2))); break;
@@ -281,6 +456,11 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     default:
       break;  // glutSwapBuffers and the window set-up calls change no GL state
   }
+  // This call's error (record() keeps only the first error until glGetError, so look at it
+  // before restoring an earlier one).
+  const GLError error = error_;
+  if (error_before != GLError::NoError) error_ = error_before;
+  vbo_after(c, before, error);
   drawn(drawn_out, path);
 }
 
@@ -293,6 +473,7 @@ EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options
   run.draws = std::move(backend.draws());
   run.frames = std::move(backend.frames());
   run.final_state = backend.machine();
+  run.unmodelled_vbo_splits = backend.vbo().unmodelled_splits();
   return run;
 }
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "fixedlight/conformance/replay.h"
+#include "fixedlight/conformance/vbo_model.h"
 #include "fixedlight/raster/feedback.h"
 #include "fixedlight/raster/machine.h"
 #include "fixedlight/raster/rasterizer.h"
@@ -20,6 +21,9 @@ struct EngineRun {
   std::vector<raster::ProcessedDraw<A>> draws;  // kept when asked (term attribution, reports)
   std::vector<raster::Framebuffer> frames;      // one per frame end, when rasterizing
   raster::Machine<A> final_state{1, 1};
+  // Immediate-mode primitives the reference split into two draws where the engine did not
+  // (VboModel::unmodelled_splits); pixels of such a scene may differ for that reason.
+  uint32_t unmodelled_vbo_splits = 0;
 };
 
 struct EngineOptions {
@@ -47,6 +51,7 @@ class EngineBackend : public Backend {
   raster::FeedbackEmitter<A>& feedback() { return feedback_; }
   std::vector<raster::ProcessedDraw<A>>& draws() { return draws_; }
   std::vector<raster::Framebuffer>& frames() { return frames_; }
+  const VboModel& vbo() const { return vbo_; }
 
  private:
   void record(GLError e) {
@@ -54,13 +59,23 @@ class EngineBackend : public Backend {
   }
   void drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path);
   void flush_pending();
+  // The vbo model's part of a call: before it (flushes that precede the call's effect) and after
+  // it (flushes that depend on whether it changed state or raised an error).
+  struct StateBefore;
+  void vbo_before(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays, StateBefore* before);
+  void vbo_after(const scenes::Call& c, const StateBefore& before, GLError error);
+  void vbo_flush() {
+    if (vbo_.state_change()) flush_pending();
+  }
 
   raster::Machine<A> machine_;
   raster::FeedbackEmitter<A> feedback_;
   EngineOptions options_;
   std::optional<raster::Rasterizer<A>> rasterizer_;
   // Consecutive glBegin/glEnd primitives of a mergeable mode reach the reference's rasterizer as
-  // one draw (vbo_exec_api.c try_vbo_merge); that changes how llvmpipe batches and splits them.
+  // one draw (vbo_exec_api.c try_vbo_merge) unless vbo flushed between them (vbo_model.h); that
+  // changes how llvmpipe batches and splits them.
+  VboModel vbo_;
   std::optional<raster::ProcessedDraw<A>> pending_;
   std::vector<raster::ProcessedDraw<A>> draws_;
   std::vector<raster::Framebuffer> frames_;

@@ -162,6 +162,9 @@ class Machine {
   Vec4f clear_color_value() const { return clear_color_; }
   double clear_depth_value() const { return clear_depth_; }
   uint64_t vertices_submitted() const { return next_stream_index_; }
+  const ClientArray& vertex_array() const { return vertex_array_; }
+  const ClientArray& normal_array() const { return normal_array_; }
+  const ClientArray& color_array() const { return color_array_; }
 
  private:
   struct PendingVertex {

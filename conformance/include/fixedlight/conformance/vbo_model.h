@@ -1,0 +1,78 @@
+// A model of Mesa's immediate-mode vertex buffer (src/mesa/vbo/vbo_exec_api.c, Mesa 22.3), as far
+// as it decides which glBegin/glEnd primitives reach the driver together.
+//
+// Why it matters: vbo concatenates consecutive primitives of the same independent mode into one
+// draw (try_vbo_merge) unless it flushed in between, and llvmpipe decides per draw batch how to
+// split quads and whether to run the clipper (raster/rasterizer.cpp). GL itself does not care:
+// the pixels of a conforming implementation may not depend on it, so this is the reference's
+// behaviour, reproduced so that pixels can be compared exactly.
+//
+// What flushes the stored primitives (draws them):
+//  * a state change outside glBegin/glEnd once vertices are stored (FLUSH_VERTICES); it also
+//    resets the vertex format. Setters that find the state unchanged return before it.
+//  * an attribute call that grows the vertex format (vbo_exec_fixup_vertex ->
+//    vbo_exec_wrap_upgrade_vertex): an attribute not stored per vertex yet, or with more
+//    components than stored so far. Outside glBegin/glEnd, an attribute new to a buffer holding
+//    more than 8 vertices resets the format first.
+//  * glBegin when the format holds attributes but no position (attributes isolated from the
+//    primitives before them).
+// Not modelled (counted, so a comparison can say it met them): an upgrade in the middle of a
+// primitive, which splits it into two draws, and the 512 KiB buffer filling up, which does too
+// (only immediate-mode streams of more than about 10,000 vertices reach it).
+#pragma once
+
+#include <array>
+#include <cstdint>
+
+namespace fl::conformance {
+
+class VboModel {
+ public:
+  // The attributes vbo stores per vertex (VBO_ATTRIB_*), materials by face and property.
+  enum Attribute : uint8_t {
+    kPosition,
+    kNormal,
+    kColor,
+    kMaterial,  // + 6 * face (0 front, 1 back) + property (emission, ambient, diffuse, specular, shininess, indexes)
+    kAttributes = kMaterial + 12,
+  };
+  static constexpr Attribute material(int face, int property) {
+    return static_cast<Attribute>(kMaterial + 6 * face + property);
+  }
+
+  // An attribute call of `components` floats. Returns true when vbo flushes the stored
+  // primitives first.
+  bool attribute(Attribute a, int components, bool inside_begin_end);
+  // glBegin; true when it flushes first.
+  bool begin();
+  // glVertex inside glBegin/glEnd (after attribute(kPosition, ...)).
+  void vertex() {
+    ++stored_;
+    ++in_primitive_;
+  }
+  // glEnd: a primitive with vertices asks for a flush at the next state change.
+  void end() {
+    if (in_primitive_) needs_flush_ = true;
+    in_primitive_ = 0;
+  }
+  // A state change or a draw call outside glBegin/glEnd (FLUSH_VERTICES, FLUSH_FOR_DRAW); true
+  // when it flushes.
+  bool state_change();
+
+  int components(Attribute a) const { return size_[a]; }
+  // Upgrades in the middle of a primitive: the reference split the primitive there, the engine
+  // did not.
+  uint32_t unmodelled_splits() const { return unmodelled_splits_; }
+
+ private:
+  bool any_attribute() const;
+  void reset_format() { size_.fill(0); }
+
+  std::array<uint8_t, kAttributes> size_{};  // components stored per vertex (0: not stored)
+  uint32_t stored_ = 0;                      // vertices in the buffer since its last flush
+  uint32_t in_primitive_ = 0;                // vertices of the open primitive
+  bool needs_flush_ = false;                 // FLUSH_STORED_VERTICES in ctx->Driver.NeedFlush
+  uint32_t unmodelled_splits_ = 0;
+};
+
+}  // namespace fl::conformance
