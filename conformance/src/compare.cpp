@@ -61,6 +61,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   EngineOptions eo;
   eo.keep_draws = !ref.color_sums.empty();
   eo.variations = options.variations;
+  eo.feedback_pass_vbo = true;  // fl32, fl64 and the defect's variation run are diffed as feedback
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, eo);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -77,6 +78,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   const bool compare_pixels = options.driver == Driver::Llvmpipe;
   EngineOptions lo = eo;
   lo.llvmpipe_program = true;
+  lo.feedback_pass_vbo = false;  // its pixels are compared with the render pass
   if (compare_pixels) {
     const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
     c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, lp.feedback, ref.feedback);
@@ -138,6 +140,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     bool pixels_ok = true;
     if (compare_pixels) {
       with.llvmpipe_program = true;
+      with.feedback_pass_vbo = false;
       const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
       pixels_ok = lq.frames.size() == ref.frames.size();
       for (const PixelDiff& p : diff_frames(lq.frames, ref.frames)) pixels_ok = pixels_ok && p.pass();

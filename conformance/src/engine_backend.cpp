@@ -56,7 +56,10 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
       options_(options) {
   machine_.set_variations(options.variations);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
-  if (options.rasterize) rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
+  if (options.rasterize) {
+    rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
+    rasterizer_->set_variations(options.variations);
+  }
 }
 
 template <Arithmetic A>
@@ -162,13 +165,13 @@ int vertex_components(Fn fn) {
 }
 bool is_vertex(Fn fn) { return fn >= Fn::Vertex2f && fn <= Fn::Vertex4dv; }
 bool is_normal(Fn fn) { return fn >= Fn::Normal3f && fn <= Fn::Normal3dv; }
+// The components a glColor call stores in vbo (vbo_attrib_tmp.h): only glColor3f/3fv are
+// 3-wide; glColor3d/3dv/3ub/3ubv store 4 with alpha 1.0 (ATTR4F).
 int color_components(Fn fn) {
   switch (fn) {
-    case Fn::Color3f: case Fn::Color3d: case Fn::Color3ub: case Fn::Color3fv: case Fn::Color3dv:
-    case Fn::Color3ubv:
-      return 3;
-    case Fn::Color4f: case Fn::Color4d: case Fn::Color4ub: case Fn::Color4fv: case Fn::Color4dv:
-    case Fn::Color4ubv:
+    case Fn::Color3f: case Fn::Color3fv: return 3;
+    case Fn::Color3d: case Fn::Color3ub: case Fn::Color3dv: case Fn::Color3ubv: case Fn::Color4f:
+    case Fn::Color4d: case Fn::Color4ub: case Fn::Color4fv: case Fn::Color4dv: case Fn::Color4ubv:
       return 4;
     default: return 0;
   }
@@ -179,6 +182,7 @@ int color_components(Fn fn) {
 template <Arithmetic A>
 struct EngineBackend<A>::StateBefore {
   bool outside_begin_end = true;
+  bool color_keeps_alpha = false;  // a glColor3 call that leaves vbo's stored alpha in place
   std::optional<lighting::LightingState> lighting;  // captured for VboEffect::IfChanged
   raster::RasterState raster;
   Mat4<Scalar<A>> modelview, projection;  // the elements only, as Mesa's memcmp of GLmatrix::m
@@ -201,7 +205,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
       } else if (is_normal(c.fn)) {
         attribute(VboModel::kNormal, 3);
       } else if (const int n = color_components(c.fn)) {
-        attribute(VboModel::kColor, n);
+        if (vbo_.attribute(VboModel::kColor, n, inside, &before->color_keeps_alpha)) flush_pending();
       } else if (c.fn == Fn::ArrayElement) {
         if (m.normal_array().enabled) attribute(VboModel::kNormal, 3);
         if (m.color_array().enabled) attribute(VboModel::kColor, m.color_array().size);
@@ -310,6 +314,10 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   vbo_before(c, arrays, &before);
   const GLError error_before = error_;
   error_ = GLError::NoError;
+  // GL 2.1 2.7: glColor3 sets alpha to 1. Known reference defect color3-keeps-stale-alpha: with
+  // the variation, the alpha vbo kept instead.
+  const float color3_alpha =
+      (options_.variations & lighting::kMesaVboColor3KeepsAlpha) && before.color_keeps_alpha ? vbo_color_alpha_ : 1.0f;
   switch (c.fn) {
     // ---- lighting
     case Fn::Materialf: record(m.material_f(u(0), u(1), f(2))); break;
@@ -391,13 +399,14 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::Normal3f: case Fn::Normal3d: m.normal(T(r(0)), T(r(1)), T(r(2))); break;
     case Fn::Normal3fv: { auto v = typed<float>(c.args[0], arrays); m.normal(T(v[0]), T(v[1]), T(v[2])); break; }
     case Fn::Normal3dv: { auto v = typed<double>(c.args[0], arrays); m.normal(T(v[0]), T(v[1]), T(v[2])); break; }
-    case Fn::Color3f: case Fn::Color3d: m.color({f(0), f(1), f(2), 1.0f}); break;
+    case Fn::Color3f: m.color({f(0), f(1), f(2), color3_alpha}); break;
+    case Fn::Color3d: m.color({f(0), f(1), f(2), 1.0f}); break;
     case Fn::Color4f: case Fn::Color4d: m.color({f(0), f(1), f(2), f(3)}); break;
     case Fn::Color3ub: m.color({ubyte_color<A>(n(0)), ubyte_color<A>(n(1)), ubyte_color<A>(n(2)), 1.0f}); break;
     case Fn::Color4ub:
       m.color({ubyte_color<A>(n(0)), ubyte_color<A>(n(1)), ubyte_color<A>(n(2)), ubyte_color<A>(n(3))});
       break;
-    case Fn::Color3fv: { auto v = typed<float>(c.args[0], arrays); m.color({v[0], v[1], v[2], 1.0f}); break; }
+    case Fn::Color3fv: { auto v = typed<float>(c.args[0], arrays); m.color({v[0], v[1], v[2], color3_alpha}); break; }
     case Fn::Color4fv: { auto v = typed<float>(c.args[0], arrays); m.color({v[0], v[1], v[2], v[3]}); break; }
     case Fn::Color3dv: {
       auto v = typed<double>(c.args[0], arrays);
@@ -461,6 +470,10 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   const GLError error = error_;
   if (error_before != GLError::NoError) error_ = error_before;
   vbo_after(c, before, error);
+  if (const int color_size = color_components(c.fn)) {
+    if (color_size == 4) vbo_color_alpha_ = m.current_color().w;
+    else if (!before.color_keeps_alpha) vbo_color_alpha_ = 1.0f;  // reset to its default, or not stored
+  }
   drawn(drawn_out, path);
 }
 

@@ -88,3 +88,23 @@ TEST_CASE("vbo: an upgrade in the middle of a primitive is counted as not modell
   v.attribute(VboModel::kPosition, 4, true);
   CHECK(v.unmodelled_splits() == 2);
 }
+
+TEST_CASE("vbo: the active size follows a shrink but not a regrowth within the stored size", "[conformance][vbo]") {
+  VboModel v;
+  bool keeps = true;
+  v.begin();
+  CHECK_FALSE(v.attribute(VboModel::kColor, 3, true, &keeps));  // glColor3f: new, 3 wide
+  CHECK_FALSE(keeps);
+  v.attribute(VboModel::kPosition, 3, true);
+  v.vertex();
+  v.attribute(VboModel::kColor, 4, true, &keeps);                // glColor4f: grows to 4
+  CHECK_FALSE(keeps);
+  v.attribute(VboModel::kColor, 3, true, &keeps);                // glColor3f: shrinks, alpha reset to 1
+  CHECK_FALSE(keeps);
+  CHECK(v.active_components(VboModel::kColor) == 3);
+  CHECK_FALSE(v.attribute(VboModel::kColor, 4, true, &keeps));   // glColor4f: writes 4, active stays 3
+  CHECK(v.active_components(VboModel::kColor) == 3);
+  CHECK(v.components(VboModel::kColor) == 4);
+  v.attribute(VboModel::kColor, 3, true, &keeps);                // glColor3f: writes 3, alpha kept
+  CHECK(keeps);
+}

@@ -86,6 +86,8 @@ constexpr VariationName kVariationNames[] = {
     {kMesaInvalidStrideSetsPointer, "mesa-invalid-stride-sets-pointer"},
     {kMesaSignedArrayNormalization, "mesa-signed-array-normalization"},
     {kLlvmpipeSignedArrayNormalization, "llvmpipe-signed-array-normalization"},
+    {kLlvmpipeNineVertexTriangles, "llvmpipe-nine-vertex-triangles"},
+    {kMesaVboColor3KeepsAlpha, "mesa-vbo-color3-keeps-alpha"},
 };
 }  // namespace
 

@@ -490,6 +490,26 @@ void Rasterizer<A>::draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::ve
   // vertex; otherwise llvmpipe takes the vertices as they are (lp_setup_vbuf.c).
   const bool pipeline = unfilled || clipped;
 
+  if (!pipeline && d.mode == GL_TRIANGLES && count == 9 && !flat && path != DrawPath::Elements &&
+      (variations_ & lighting::kLlvmpipeNineVertexTriangles)) {
+    // Known reference defect llvmpipe-nine-vertex-triangles (GL 2.1 3.5 wants all three
+    // triangles): lp_setup_analyse_triangles, written for one desktop compositor's window bars,
+    // sees a 9-vertex list whose last triangle lies on one row (equal window y) as a rectangle in
+    // disguise. It draws the rectangle when the first six vertices have its exact pattern and
+    // nothing otherwise; the rectangle is drawn here as the two triangles that make it.
+    const PostVertex<T>* v = &verts[first];
+    if (v[6].window.y == v[7].window.y && v[6].window.y == v[8].window.y) {
+      const bool rectangle = v[0].window.x == v[1].window.x && v[0].window.x == v[5].window.x &&
+                             v[2].window.x == v[3].window.x && v[2].window.x == v[4].window.x &&
+                             v[0].window.y == v[3].window.y && v[0].window.y == v[5].window.y &&
+                             v[1].window.y == v[2].window.y && v[1].window.y == v[4].window.y;
+      if (rectangle) {
+        triangle(r, v[0], v[1], v[2]);
+        triangle(r, v[3], v[4], v[5]);
+      }
+      return;
+    }
+  }
   std::vector<Primitive> prims = decompose(d.mode, count);
   if (!pipeline && d.mode == GL_QUADS && !flat && path != DrawPath::Elements) {
     // lp_setup_draw_arrays splits a smooth quad along v0-v2: (v0, v1, v2), (v0, v2, v3).

@@ -31,6 +31,9 @@ struct EngineOptions {
   bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
+  // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
+  // (FLUSH_VERTICES), which the render pass does not have. Off for runs whose pixels are compared.
+  bool feedback_pass_vbo = false;
 };
 
 template <Arithmetic A>
@@ -43,7 +46,10 @@ class EngineBackend : public Backend {
   EngineBackend(const scenes::Scene& scene, const EngineOptions& options);
   void call(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays) override;
   GLError take_error(bool inside_begin_end) override;
-  void pass_through(uint32_t marker) override { feedback_.pass_through(float(marker)); }
+  void pass_through(uint32_t marker) override {
+    if (options_.feedback_pass_vbo) vbo_flush();
+    feedback_.pass_through(float(marker));
+  }
   void texcoord_array(const float*, bool) override {}  // texturing is not modelled
   void end_frame(int) override;
 
@@ -76,6 +82,7 @@ class EngineBackend : public Backend {
   // one draw (vbo_exec_api.c try_vbo_merge) unless vbo flushed between them (vbo_model.h); that
   // changes how llvmpipe batches and splits them.
   VboModel vbo_;
+  float vbo_color_alpha_ = 1.0f;  // the alpha vbo's current vertex holds while its colour is 4 wide
   std::optional<raster::ProcessedDraw<A>> pending_;
   std::vector<raster::ProcessedDraw<A>> draws_;
   std::vector<raster::Framebuffer> frames_;

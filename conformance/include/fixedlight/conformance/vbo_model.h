@@ -41,8 +41,12 @@ class VboModel {
   }
 
   // An attribute call of `components` floats. Returns true when vbo flushes the stored
-  // primitives first.
-  bool attribute(Attribute a, int components, bool inside_begin_end);
+  // primitives first. `*keeps_stored_tail` (when given) tells whether the components past
+  // `components` keep what the buffer's current vertex held instead of GL's defaults: vbo writes
+  // only `components` values when the attribute's active size already equals it, and the active
+  // size follows a shrink but not a regrowth within the stored size (vbo_exec_fixup_vertex), so
+  // after glColor4f, glColor3f, glColor4f a further glColor3f keeps the last alpha.
+  bool attribute(Attribute a, int components, bool inside_begin_end, bool* keeps_stored_tail = nullptr);
   // glBegin; true when it flushes first.
   bool begin();
   // glVertex inside glBegin/glEnd (after attribute(kPosition, ...)).
@@ -60,15 +64,20 @@ class VboModel {
   bool state_change();
 
   int components(Attribute a) const { return size_[a]; }
+  int active_components(Attribute a) const { return active_[a]; }
   // Upgrades in the middle of a primitive: the reference split the primitive there, the engine
   // did not.
   uint32_t unmodelled_splits() const { return unmodelled_splits_; }
 
  private:
   bool any_attribute() const;
-  void reset_format() { size_.fill(0); }
+  void reset_format() {
+    size_.fill(0);
+    active_.fill(0);
+  }
 
-  std::array<uint8_t, kAttributes> size_{};  // components stored per vertex (0: not stored)
+  std::array<uint8_t, kAttributes> size_{};    // components stored per vertex (0: not stored)
+  std::array<uint8_t, kAttributes> active_{};  // components the last call wrote (active_size)
   uint32_t stored_ = 0;                      // vertices in the buffer since its last flush
   uint32_t in_primitive_ = 0;                // vertices of the open primitive
   bool needs_flush_ = false;                 // FLUSH_STORED_VERTICES in ctx->Driver.NeedFlush

@@ -93,6 +93,12 @@ enum Variation : uint32_t {
   kMesaSignedArrayNormalization = 1u << 7,
   // llvmpipe's vertex fetch does the same and then clamps to -1 (GL 4.2's rule exactly).
   kLlvmpipeSignedArrayNormalization = 1u << 8,
+  // llvmpipe's triangle-list analysis takes a 9-vertex list whose last triangle has three equal
+  // window y for a disguised rectangle and draws only that, or nothing (raster::Rasterizer).
+  kLlvmpipeNineVertexTriangles = 1u << 9,
+  // Mesa's vbo keeps the alpha of an earlier glColor4 through a glColor3 once the colour's active
+  // size has shrunk to 3 and regrown within a 4-wide vertex format (conformance::VboModel).
+  kMesaVboColor3KeepsAlpha = 1u << 10,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.

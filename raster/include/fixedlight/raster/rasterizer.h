@@ -26,7 +26,8 @@ struct Framebuffer {
   std::size_t index(int x, int y_down) const { return static_cast<std::size_t>(y_down) * width + x; }
 };
 
-// How a draw reached the pipeline: it decides llvmpipe's quad split and its 9-vertex heuristic.
+// How a draw reached the pipeline: it decides llvmpipe's quad split and whether its triangle-list
+// analysis runs (lp_setup_vbuf.c: for non-indexed draws only).
 enum class DrawPath : uint8_t { Immediate, Arrays, Elements };
 
 template <Arithmetic A>
@@ -34,6 +35,9 @@ class Rasterizer {
  public:
   using T = Scalar<A>;
   Rasterizer(int width, int height, bool depth_buffer);
+
+  // lighting::Variation bits the rasterizer reproduces (kLlvmpipeNineVertexTriangles); 0 normally.
+  void set_variations(uint32_t v) { variations_ = v; }
 
   void clear(const ClearRequest& request, const RasterState& state);
   void draw(const ProcessedDraw<A>& d, DrawPath path);
@@ -51,6 +55,7 @@ class Rasterizer {
 
   Framebuffer fb_;
   bool fma_;
+  uint32_t variations_ = 0;
 };
 
 }  // namespace fl::raster
