@@ -79,16 +79,18 @@ inline constexpr Bound kSpecColorRelative{
 
 // ---- pixels: the engine's rasterizer against llvmpipe ----------------------------------------
 
-// The rasterizer follows llvmpipe's rules exactly (snapping, fill rule, plane equations, FMA
-// evaluation, rounding), but its lit vertex colours are softpipe's (llvmpipe's pow and dot-product
-// order differ by a few ulps); a colour a few ulps from a rounding boundary of the 8-bit
-// conversion can land on the other side. The share of such pixels is tiny and each is 1 LSB off.
+// The rasterizer follows llvmpipe's rules (snapping, fill rule, plane equations, FMA evaluation,
+// rounding) and its per-draw path decisions, from vertices lit as llvmpipe's JIT lights them; the
+// corpus is bit-identical. What it does not reproduce (README, "Where exactness is out of reach":
+// vbo splitting a primitive, batches of long clipped strips) changes which triangles a quad is cut
+// into, so a few pixels along a diagonal can take the neighbouring colour. These are the
+// acceptance bounds for such scenes, not a measured error.
 inline constexpr Bound kPixelIdenticalShare{
     "pixels bit-identical to llvmpipe (share of compared pixels)", 0.9999,
-    "vertex colours a few ulps apart cross an 8-bit rounding boundary only rarely"};
+    "unmodelled per-draw decisions of the reference move only pixels along a quad's diagonal"};
 inline constexpr Bound kPixelMaxLsb{
     "largest difference of any pixel channel from llvmpipe (LSB)", 1.0,
-    "a few ulps of colour can move the rounded byte by one step, never more"};
+    "pixels across a diagonal of a smooth quad differ by the colour's gradient over a pixel"};
 inline constexpr Bound kDepthIdenticalShare{
     "depth values identical to llvmpipe (share of compared pixels)", 0.9999,
     "the depth plane is the reference's own (same float operations and rounding)"};
