@@ -58,6 +58,39 @@ struct Plane {
   T at(T x, T y, bool fused) const { return muladd(dady, y, muladd(dadx, x, a0, fused), fused); }
 };
 
+// The edge functions of a convex primitive in 1/256 pixel, with the fill-rule bias
+// (raster_constants.h): pixel (x, y) is inside when e0 + 256 (dcdy y - dcdx x) > 0 for every edge.
+template <int N>
+struct Edges {
+  int64_t e0[N], dcdx[N], dcdy[N];
+  // From the snapped corners in order: edge i runs from corner i to corner i + 1.
+  Edges(const int64_t (&xs)[N], const int64_t (&ys)[N]) {
+    for (int i = 0; i < N; ++i) {
+      const int j = (i + 1) % N;
+      dcdx[i] = ys[i] - ys[j];
+      dcdy[i] = xs[i] - xs[j];
+      e0[i] = dcdx[i] * xs[i] - dcdy[i] * ys[i];
+      if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] < 0)) e0[i] += kFillRuleBias;
+    }
+  }
+  bool inside(int x, int y) const {
+    for (int i = 0; i < N; ++i)
+      if (e0[i] + int64_t(kSubpixelOne) * (dcdy[i] * y - dcdx[i] * x) <= 0) return false;
+    return true;
+  }
+};
+
+// What a primitive's fragments are shaded with: planes of z and 1/w, and colour planes of c/w
+// (perspective-correct: multiplied by the reciprocal of the interpolated 1/w) or, flat, the
+// provoking vertex's colours.
+template <class T>
+struct Shading {
+  Plane<T> z, w;
+  Plane<T> color[2][4];  // primary, secondary (with the colour sum)
+  Vec4<T> flat_color[2];
+  bool flat = false, sum = false;
+};
+
 bool depth_passes(uint32_t func, uint32_t z, uint32_t stored) {
   switch (func) {
     case GL_NEVER: return false;
@@ -127,6 +160,28 @@ void Rasterizer<A>::fragment(const RasterState& r, int x, int y, T z, const Vec4
 }
 
 template <Arithmetic A>
+template <class EdgeFunctions, class FragmentShading>
+void Rasterizer<A>::shade(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0,
+                          int x1, int y0, int y1) {
+  for (int y = y0; y <= y1; ++y) {
+    for (int x = x0; x <= x1; ++x) {
+      if (!edges.inside(x, y)) continue;
+      const T fx = T(x), fy = T(y);
+      const T z = s.z.at(fx, fy, fma_) + T(0);
+      Vec4<T> c0 = s.flat_color[0], c1 = s.flat_color[1];
+      if (!s.flat) {
+        const T rw = T(1) / s.w.at(fx, fy, fma_);
+        for (int k = 0; k < 4; ++k) {
+          c0[k] = s.color[0][k].at(fx, fy, fma_) * rw;
+          if (s.sum) c1[k] = s.color[1][k].at(fx, fy, fma_) * rw;
+        }
+      }
+      fragment(r, x, y, z, c0, c1);
+    }
+  }
+}
+
+template <Arithmetic A>
 void Rasterizer<A>::triangle(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b,
                              const PostVertex<T>& c) {
   // lp_setup_tri.c: snap to 1/256 pixel from the centre of pixel (0, 0), ties to even.
@@ -150,17 +205,8 @@ void Rasterizer<A>::triangle(const RasterState& r, const PostVertex<T>& a, const
   }
   // GL 2.1 2.14.1: a back-facing polygon takes its back colours (chosen by the snapped area).
   const int face = (r.two_side && !front) ? 1 : 0;
-  const bool flat = r.shade_model == GL_FLAT;
 
-  // Edge functions with the fill-rule bias (raster_constants.h).
-  int64_t dcdx[3], dcdy[3], e0[3];
-  for (int i = 0; i < 3; ++i) {
-    const int j = (i + 1) % 3;
-    dcdx[i] = ys[i] - ys[j];
-    dcdy[i] = xs[i] - xs[j];
-    e0[i] = dcdx[i] * xs[i] - dcdy[i] * ys[i];
-    if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] < 0)) e0[i] += kFillRuleBias;
-  }
+  const Edges<3> edges(xs, ys);
   // Pixel centres (256 X, 256 Y) inside the bounding box, clipped to the framebuffer.
   const int64_t minx = std::min({xs[0], xs[1], xs[2]}), maxx = std::max({xs[0], xs[1], xs[2]});
   const int64_t miny = std::min({ys[0], ys[1], ys[2]}), maxy = std::max({ys[0], ys[1], ys[2]});
@@ -187,41 +233,24 @@ void Rasterizer<A>::triangle(const RasterState& r, const PostVertex<T>& a, const
     p.a0 = a0 - (p.dadx * x0c + p.dady * y0c);
     return p;
   };
-  const Plane<T> zplane = plane(p0.z, p1.z, p2.z);
-  const Plane<T> wplane = plane(p0.w, p1.w, p2.w);
-  // Colours are perspective-correct: planes of c/w, multiplied by the reciprocal of the
-  // interpolated 1/w at each pixel. Flat colours come from the provoking vertex v2.
-  Plane<T> cplane[2][4];
-  const bool sum = r.separate_specular;
+  Shading<T> shading;
+  shading.z = plane(p0.z, p1.z, p2.z);
+  shading.w = plane(p0.w, p1.w, p2.w);
+  // Flat colours come from the provoking vertex v2.
+  shading.flat = r.shade_model == GL_FLAT;
+  shading.sum = r.separate_specular;
   for (int k = 0; k < 4; ++k) {
     auto attr = [&](int which, const PostVertex<T>& vx) {
       return which == 0 ? vx.color[face][k] : vx.secondary[face][k];
     };
-    for (int which = 0; which < (sum ? 2 : 1); ++which)
-      if (!flat)
-        cplane[which][k] = plane(attr(which, *v[0]) * p0.w, attr(which, *v[1]) * p1.w, attr(which, *v[2]) * p2.w);
+    for (int which = 0; which < (shading.sum ? 2 : 1); ++which)
+      if (!shading.flat)
+        shading.color[which][k] =
+            plane(attr(which, *v[0]) * p0.w, attr(which, *v[1]) * p1.w, attr(which, *v[2]) * p2.w);
   }
-  const Vec4<T> flat0 = v[2]->color[face], flat1 = v[2]->secondary[face];
-
-  for (int y = y0; y <= y1; ++y) {
-    for (int x = x0; x <= x1; ++x) {
-      bool inside = true;
-      for (int i = 0; i < 3 && inside; ++i)
-        inside = e0[i] + int64_t(kSubpixelOne) * (dcdy[i] * y - dcdx[i] * x) > 0;
-      if (!inside) continue;
-      const T fx = T(x), fy = T(y);
-      const T z = zplane.at(fx, fy, fma_) + T(0);
-      Vec4<T> c0 = flat0, c1 = flat1;
-      if (!flat) {
-        const T rw = T(1) / wplane.at(fx, fy, fma_);
-        for (int k = 0; k < 4; ++k) {
-          c0[k] = cplane[0][k].at(fx, fy, fma_) * rw;
-          if (sum) c1[k] = cplane[1][k].at(fx, fy, fma_) * rw;
-        }
-      }
-      fragment(r, x, y, z, c0, c1);
-    }
-  }
+  shading.flat_color[0] = v[2]->color[face];
+  shading.flat_color[1] = v[2]->secondary[face];
+  shade(r, edges, shading, x0, x1, y0, y1);
 }
 
 template <Arithmetic A>
@@ -356,14 +385,8 @@ void Rasterizer<A>::line(const RasterState& r, const PostVertex<T>& a, const Pos
     y[3] = snap(v1->window.y + yoff - half);
   }
 
-  int64_t dcdx[4], dcdy[4], e0[4];
-  for (int i = 0; i < 4; ++i) {
-    const int j = (i + 1) % 4;
-    dcdy[i] = int64_t(x[i]) - x[j];
-    dcdx[i] = int64_t(y[i]) - y[j];
-    e0[i] = dcdx[i] * x[i] - dcdy[i] * y[i];
-    if (dcdx[i] < 0 || (dcdx[i] == 0 && dcdy[i] < 0)) e0[i] += kFillRuleBias;
-  }
+  const int64_t xs[4] = {x[0], x[1], x[2], x[3]}, ys[4] = {y[0], y[1], y[2], y[3]};
+  const Edges<4> edges(xs, ys);
   // The bounding box as Mesa computes it for the bottom-left convention.
   const int mnx = std::min({x[0], x[1], x[2], x[3]}), mxx = std::max({x[0], x[1], x[2], x[3]});
   const int mny = std::min({y[0], y[1], y[2], y[3]}), mxy = std::max({y[0], y[1], y[2], y[3]});
@@ -384,36 +407,20 @@ void Rasterizer<A>::line(const RasterState& r, const PostVertex<T>& a, const Pos
     p.a0 = a1 - (p.dadx * (w1.x - half) + p.dady * (w1.y - half));
     return p;
   };
-  const Plane<T> zplane = plane(w1.z, w2.z), wplane = plane(w1.w, w2.w);
-  const bool flat = r.shade_model == GL_FLAT;
-  const bool sum = r.separate_specular;
-  Plane<T> cplane[2][4];
-  if (!flat)
+  Shading<T> shading;
+  shading.z = plane(w1.z, w2.z);
+  shading.w = plane(w1.w, w2.w);
+  shading.flat = r.shade_model == GL_FLAT;
+  shading.sum = r.separate_specular;
+  if (!shading.flat)
     for (int k = 0; k < 4; ++k) {
-      cplane[0][k] = plane(orig1->color[0][k] * w1.w, orig2->color[0][k] * w2.w);
-      if (sum) cplane[1][k] = plane(orig1->secondary[0][k] * w1.w, orig2->secondary[0][k] * w2.w);
+      shading.color[0][k] = plane(orig1->color[0][k] * w1.w, orig2->color[0][k] * w2.w);
+      if (shading.sum) shading.color[1][k] = plane(orig1->secondary[0][k] * w1.w, orig2->secondary[0][k] * w2.w);
     }
   // Lines take the front colour; flat lines the second (provoking) endpoint's.
-  const Vec4<T> flat0 = orig2->color[0], flat1 = orig2->secondary[0];
-  for (int yy = by0; yy <= by1; ++yy) {
-    for (int xx = bx0; xx <= bx1; ++xx) {
-      bool inside = true;
-      for (int i = 0; i < 4 && inside; ++i)
-        inside = e0[i] + int64_t(kSubpixelOne) * (dcdy[i] * yy - dcdx[i] * xx) > 0;
-      if (!inside) continue;
-      const T fx = T(xx), fy = T(yy);
-      const T z = zplane.at(fx, fy, fma_) + T(0);
-      Vec4<T> c0 = flat0, c1 = flat1;
-      if (!flat) {
-        const T rw = T(1) / wplane.at(fx, fy, fma_);
-        for (int k = 0; k < 4; ++k) {
-          c0[k] = cplane[0][k].at(fx, fy, fma_) * rw;
-          if (sum) c1[k] = cplane[1][k].at(fx, fy, fma_) * rw;
-        }
-      }
-      fragment(r, xx, yy, z, c0, c1);
-    }
-  }
+  shading.flat_color[0] = orig2->color[0];
+  shading.flat_color[1] = orig2->secondary[0];
+  shade(r, edges, shading, bx0, bx1, by0, by1);
 }
 
 template <Arithmetic A>

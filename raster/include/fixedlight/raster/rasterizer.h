@@ -52,6 +52,11 @@ class Rasterizer {
   void line(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b);
   void point(const RasterState& r, const PostVertex<T>& v);
   void fragment(const RasterState& r, int x, int y_down, T z, const Vec4<T>& primary, const Vec4<T>& secondary);
+  // Shades every pixel of [x0, x1] x [y0, y1] (y down) inside the edge functions (triangles,
+  // lines); the types live in rasterizer.cpp.
+  template <class EdgeFunctions, class FragmentShading>
+  void shade(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0, int x1, int y0,
+             int y1);
 
   Framebuffer fb_;
   bool fma_;
