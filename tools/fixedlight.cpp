@@ -4,6 +4,7 @@
 //   fixedlight render SCENE -o OUT.png [--backend engine|osmesa] [--frame K]
 //   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE] [--report DIR]
 //   fixedlight conform [SCENES or folders...] [--driver llvmpipe|softpipe|both] [--report DIR]
+//                      [--json FILE] [--junit FILE] [--shard K/N]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -141,14 +142,28 @@ int run_compare(const std::string& scene_path, const std::string& driver, const 
   return c.verdict == fc::Verdict::Fail ? kExitFail : kExitOk;
 }
 
-int run_conform(const std::vector<std::string>& paths, const std::string& driver, const std::string& report,
+struct ConformOutputs {
+  std::string report, json, junit, shard;
+};
+
+int run_conform(const std::vector<std::string>& paths, const std::string& driver, const ConformOutputs& out,
                 double time_limit) {
+  const std::string& report = out.report;
   std::vector<std::filesystem::path> scenes;
   try {
     scenes = fc::collect_scenes(paths.empty() ? std::vector<std::string>{"scenes/corpus"} : paths);
   } catch (const std::exception& e) {
     std::cerr << "fixedlight conform: " << e.what() << "\n";
     return kExitBadInput;
+  }
+  if (!out.shard.empty()) {
+    int k = 0, n = 0;
+    char extra = 0;
+    if (std::sscanf(out.shard.c_str(), "%d/%d%c", &k, &n, &extra) != 2 || n < 1 || k < 1 || k > n) {
+      std::cerr << "fixedlight conform: --shard " << out.shard << ": expected K/N with 1 <= K <= N\n";
+      return kExitBadInput;
+    }
+    scenes = fc::shard(scenes, k, n);
   }
   fc::RunnerOptions o;
   o.time_limit_seconds = time_limit;
@@ -163,14 +178,16 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   std::cout << "\n";
   fc::print_summary(std::cout, s);
   for (const std::string& e : s.report_errors) std::cerr << "fixedlight conform: " << e << "\n";
-  if (!report.empty()) {
-    try {
+  try {
+    if (!report.empty()) {
       fc::write_report(report, s);
       std::cout << "report: " << report << "\n";
-    } catch (const std::exception& e) {
-      std::cerr << "fixedlight conform: " << e.what() << "\n";
-      return kExitFail;
     }
+    if (!out.json.empty()) fc::write_file_atomically(out.json, fc::summary_json(s).dump(2) + "\n");
+    if (!out.junit.empty()) fc::write_file_atomically(out.junit, fc::junit_xml(s));
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight conform: " << e.what() << "\n";
+    return kExitFail;
   }
   return s.ok() ? kExitOk : kExitFail;
 }
@@ -218,6 +235,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
   conform->add_option("--report", report, "Write a report folder (summary and per-scene JSON)");
   conform->add_option("--time-limit", time_limit, "Seconds the reference may take per scene (default 120)");
+  ConformOutputs conform_out;
+  conform->add_option("--json", conform_out.json, "Write every figure of every comparison as JSON to this file");
+  conform->add_option("--junit", conform_out.junit,
+                      "Write JUnit XML to this file (a test case per scene and frame, and per scene for vertices)");
+  conform->add_option("--shard", conform_out.shard,
+                      "Run only shard K of N (K/N): every N-th scene from the K-th, a deterministic split for CI");
 
   try {
     app.parse(argc, argv);
@@ -227,6 +250,7 @@ int main(int argc, char** argv) {
   }
   if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program);
   if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations);
-  if (conform->parsed()) return run_conform(conform_paths, driver, report, time_limit);
+  conform_out.report = report;
+  if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
   return kExitBadInput;
 }

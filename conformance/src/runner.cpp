@@ -31,6 +31,13 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
   return out;
 }
 
+std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path>& scenes, int k, int n) {
+  std::vector<std::filesystem::path> out;
+  for (std::size_t i = 0; i < scenes.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(n)) == k - 1) out.push_back(scenes[i]);
+  return out;
+}
+
 namespace {
 
 std::string report_stem(const SceneComparison& c) {
@@ -91,22 +98,95 @@ void print_summary(std::ostream& os, const RunSummary& s) {
 
 void write_report(const std::filesystem::path& dir, const RunSummary& s) {
   std::filesystem::create_directories(dir);
-  nlohmann::json all = nlohmann::json::array();
-  for (const SceneComparison& c : s.results) {
-    const nlohmann::json j = comparison_json(c);
-    all.push_back(j);
-    write_file_atomically(dir / (report_stem(c) + ".json"), j.dump(2) + "\n");
-  }
+  for (const SceneComparison& c : s.results)
+    write_file_atomically(dir / (report_stem(c) + ".json"), comparison_json(c).dump(2) + "\n");
+  write_file_atomically(dir / "summary.json", summary_json(s).dump(2) + "\n");
+  std::ostringstream text;
+  print_summary(text, s);
+  write_file_atomically(dir / "summary.txt", text.str());
+}
+
+nlohmann::json summary_json(const RunSummary& s) {
   nlohmann::json summary;
   summary["passed"] = s.passed;
   summary["failed"] = s.failed;
   summary["known_defects"] = s.known_defects;
   summary["errors"] = s.errors;
-  summary["results"] = all;
-  write_file_atomically(dir / "summary.json", summary.dump(2) + "\n");
-  std::ostringstream text;
-  print_summary(text, s);
-  write_file_atomically(dir / "summary.txt", text.str());
+  summary["results"] = nlohmann::json::array();
+  for (const SceneComparison& c : s.results) summary["results"].push_back(comparison_json(c));
+  return summary;
+}
+
+namespace {
+
+std::string xml_escaped(std::string_view text) {
+  std::string out;
+  for (char ch : text) {
+    switch (ch) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default:
+        // XML 1.0 allows no control characters but tab, newline and carriage return.
+        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') out += ' ';
+        else out += ch;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+std::string junit_xml(const RunSummary& s) {
+  struct Case {
+    std::string classname, name, failure, error, note;
+    double seconds = 0.0;
+  };
+  std::vector<Case> cases;
+  for (const SceneComparison& c : s.results) {
+    const std::string classname = fmt::format("conformance.{}", driver_name(c.driver));
+    const std::string stem = std::filesystem::path(c.scene_name).stem().string();
+    bool pixels_failed = false;
+    for (const PixelDiff& p : c.pixels) pixels_failed = pixels_failed || !p.pass();
+    Case v{classname, stem + " vertices", "", "", "", c.reference_seconds + c.engine_seconds};
+    if (c.verdict == Verdict::Error) v.error = c.reason;
+    else if (c.verdict == Verdict::Fail && !pixels_failed) v.failure = c.reason;
+    else if (c.verdict == Verdict::KnownDefect) v.note = "known reference defect: " + c.reason;
+    cases.push_back(v);
+    for (const PixelDiff& p : c.pixels) {
+      Case f{classname, fmt::format("{} frame {}", stem, p.frame), "", "", "", 0.0};
+      if (!p.pass()) {
+        const std::string what = fmt::format("{:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
+                                             100.0 * p.identical_share(), p.max_lsb(),
+                                             100.0 * p.depth_identical_share(), p.max_depth_diff);
+        if (c.verdict == Verdict::KnownDefect) f.note = "known reference defect: " + what;
+        else f.failure = what;
+      }
+      cases.push_back(f);
+    }
+  }
+  std::size_t failures = 0, errors = 0;
+  for (const Case& k : cases) failures += !k.failure.empty(), errors += !k.error.empty();
+  std::string xml = "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n";
+  xml += fmt::format("<testsuites tests=\"{}\" failures=\"{}\" errors=\"{}\">\n", cases.size(), failures, errors);
+  xml += fmt::format("  <testsuite name=\"fixedlight conform\" tests=\"{}\" failures=\"{}\" errors=\"{}\">\n",
+                     cases.size(), failures, errors);
+  for (const Case& k : cases) {
+    xml += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"", xml_escaped(k.classname),
+                       xml_escaped(k.name), k.seconds);
+    if (k.failure.empty() && k.error.empty() && k.note.empty()) {
+      xml += "/>\n";
+      continue;
+    }
+    xml += ">\n";
+    if (!k.failure.empty()) xml += fmt::format("      <failure message=\"{}\"/>\n", xml_escaped(k.failure));
+    if (!k.error.empty()) xml += fmt::format("      <error message=\"{}\"/>\n", xml_escaped(k.error));
+    if (!k.note.empty()) xml += fmt::format("      <system-out>{}</system-out>\n", xml_escaped(k.note));
+    xml += "    </testcase>\n";
+  }
+  xml += "  </testsuite>\n</testsuites>\n";
+  return xml;
 }
 
 }  // namespace fl::conformance

@@ -23,6 +23,10 @@ struct RunnerOptions {
 // does not exist.
 std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>& paths);
 
+// `--shard K/N`: the scenes at positions K-1, K-1+N, K-1+2N, ... of the list: a deterministic
+// split for CI matrices (every scene in exactly one of the N shards).
+std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path>& scenes, int k, int n);
+
 struct RunSummary {
   std::vector<SceneComparison> results;
   std::size_t passed = 0, failed = 0, known_defects = 0, errors = 0;
@@ -38,5 +42,10 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
 void print_summary(std::ostream& os, const RunSummary& s);
 // Writes summary.txt, summary.json and one JSON per scene and driver into the folder.
 void write_report(const std::filesystem::path& dir, const RunSummary& s);
+// Every figure of every comparison, as one JSON document (what summary.json holds).
+nlohmann::json summary_json(const RunSummary& s);
+// JUnit XML for CI: one test case per scene, driver and frame (pixels), and one per scene and
+// driver for its vertices and GL errors; known reference defects pass with a note.
+std::string junit_xml(const RunSummary& s);
 
 }  // namespace fl::conformance

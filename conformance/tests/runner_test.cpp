@@ -1,0 +1,53 @@
+// The runner's CI outputs: shards and JUnit XML, on hand-made results (no OSMesa).
+#include <catch2/catch.hpp>
+
+#include <set>
+
+#include "fixedlight/conformance/runner.h"
+
+namespace fc = fl::conformance;
+
+TEST_CASE("shards split the scenes deterministically, each scene in exactly one", "[conformance][runner]") {
+  std::vector<std::filesystem::path> scenes;
+  for (int i = 0; i < 23; ++i) scenes.push_back("s" + std::to_string(i) + ".scn");
+  std::multiset<std::string> seen;
+  for (int k = 1; k <= 4; ++k) {
+    const auto part = fc::shard(scenes, k, 4);
+    CHECK(part == fc::shard(scenes, k, 4));
+    CHECK(part.size() >= 5);
+    CHECK(part.size() <= 6);
+    for (const auto& p : part) seen.insert(p.string());
+  }
+  CHECK(seen.size() == scenes.size());
+  CHECK(std::set<std::string>(seen.begin(), seen.end()).size() == scenes.size());
+  CHECK(fc::shard(scenes, 1, 1) == scenes);
+}
+
+TEST_CASE("JUnit XML: a case per scene for vertices and per frame for pixels", "[conformance][runner]") {
+  fc::RunSummary s;
+  fc::SceneComparison pass;
+  pass.scene_name = "a.scn";
+  pass.verdict = fc::Verdict::Pass;
+  pass.pixels.resize(2);
+  for (auto& p : pass.pixels) p.pixels = p.identical = p.within_one = 100;
+  pass.pixels[1].frame = 1;
+  fc::SceneComparison fail = pass;
+  fail.scene_name = "b<&>.scn";
+  fail.verdict = fc::Verdict::Fail;
+  fail.reason = "frame 1: 50% \"pixels\"";
+  fail.pixels[1].identical = 50;
+  fc::SceneComparison error;
+  error.scene_name = "c.scn";
+  error.verdict = fc::Verdict::Error;
+  error.reason = "reference crashed";
+  s.results = {pass, fail, error};
+  const std::string xml = fc::junit_xml(s);
+  CHECK_THAT(xml, Catch::Contains("<testsuites tests=\"7\" failures=\"1\" errors=\"1\">"));
+  CHECK_THAT(xml, Catch::Contains("name=\"a vertices\""));
+  CHECK_THAT(xml, Catch::Contains("name=\"a frame 1\""));
+  CHECK_THAT(xml, Catch::Contains("name=\"b&lt;&amp;&gt; frame 1\""));
+  CHECK_THAT(xml, Catch::Contains("<failure message=\"50.0000% pixels identical"));
+  CHECK_THAT(xml, Catch::Contains("<error message=\"reference crashed\"/>"));
+  // The failing frame is reported once, on the frame, not again on the vertices.
+  CHECK_THAT(xml, Catch::Contains("name=\"b&lt;&amp;&gt; vertices\" time=\"0.000\"/>"));
+}
