@@ -8,4 +8,5 @@ build=${FIXEDLIGHT_BUILD_DIR:-$root/build}
 cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 cmake --build "$build" -j"$(nproc)" --target fixedlight fl-reference
 cd "$root"
-exec "$build/bin/fixedlight" conform scenes/corpus --driver both --report "${FIXEDLIGHT_REPORT_DIR:-report}" "$@"
+exec "$build/bin/fixedlight" conform scenes/corpus --driver both -j "${FIXEDLIGHT_JOBS:-$(nproc)}" \
+  --report "${FIXEDLIGHT_REPORT_DIR:-report}" "$@"

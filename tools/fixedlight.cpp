@@ -4,7 +4,7 @@
 //   fixedlight render SCENE -o OUT.png [--backend engine|osmesa] [--frame K]
 //   fixedlight compare SCENE [--driver llvmpipe|softpipe] [--json FILE] [--report DIR]
 //   fixedlight conform [SCENES or folders...] [--driver llvmpipe|softpipe|both] [--report DIR]
-//                      [--json FILE] [--junit FILE] [--shard K/N]
+//                      [--json FILE] [--junit FILE] [--shard K/N] [-j N]
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
@@ -144,6 +144,7 @@ int run_compare(const std::string& scene_path, const std::string& driver, const 
 
 struct ConformOutputs {
   std::string report, json, junit, shard;
+  int jobs = 1;
 };
 
 int run_conform(const std::vector<std::string>& paths, const std::string& driver, const ConformOutputs& out,
@@ -168,6 +169,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   fc::RunnerOptions o;
   o.time_limit_seconds = time_limit;
   o.report_dir = report;
+  o.jobs = out.jobs;
   if (driver == "both") o.drivers = {fc::Driver::Llvmpipe, fc::Driver::Softpipe};
   else o.drivers = {parse_driver(driver)};
   const fc::RunSummary s = fc::run_scenes(scenes, o, [](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
@@ -239,6 +241,8 @@ int main(int argc, char** argv) {
   conform->add_option("--json", conform_out.json, "Write every figure of every comparison as JSON to this file");
   conform->add_option("--junit", conform_out.junit,
                       "Write JUnit XML to this file (a test case per scene and frame, and per scene for vertices)");
+  conform->add_option("-j,--jobs", conform_out.jobs, "Comparisons to run at once (default 1)")
+      ->check(CLI::Range(1, 256));
   conform->add_option("--shard", conform_out.shard,
                       "Run only shard K of N (K/N): every N-th scene from the K-th, a deterministic split for CI");
 

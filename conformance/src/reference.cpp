@@ -119,7 +119,9 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   ReferenceRun run;
   const auto start = std::chrono::steady_clock::now();
   int out[2];
-  if (pipe(out) != 0) {
+  // Close-on-exec, so that children spawned at the same time by other runner threads do not
+  // hold this pipe's write end open (dup2 into the child's stdout clears the flag there).
+  if (pipe2(out, O_CLOEXEC) != 0) {
     run.message = std::string("pipe: ") + std::strerror(errno);
     return run;
   }

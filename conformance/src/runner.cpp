@@ -4,6 +4,9 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
+#include <mutex>
+#include <thread>
 #include <ostream>
 #include <sstream>
 #include <stdexcept>
@@ -48,36 +51,55 @@ std::string report_stem(const SceneComparison& c) {
 
 RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
                       const std::function<void(const SceneComparison&, std::size_t, std::size_t)>& progress) {
+  struct Job {
+    Driver driver;
+    const std::filesystem::path* scene;
+  };
+  std::vector<Job> jobs;
+  for (Driver d : options.drivers)
+    for (const auto& scene : scenes) jobs.push_back({d, &scene});
   RunSummary s;
-  const std::size_t total = scenes.size() * options.drivers.size();
-  for (Driver d : options.drivers) {
-    for (const auto& scene : scenes) {
+  s.results.resize(jobs.size());
+  std::mutex mutex;  // guards the summary's counters, report errors and the progress callback
+  std::size_t done = 0;
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < jobs.size(); i = next++) {
       CompareOptions o;
-      o.driver = d;
+      o.driver = jobs[i].driver;
       o.time_limit_seconds = options.time_limit_seconds;
       o.keep_images = !options.report_dir.empty();
-      s.results.push_back(compare_scene(scene, o));
-      SceneComparison& c = s.results.back();
+      SceneComparison c = compare_scene(*jobs[i].scene, o);
       // Pictures for every comparison that did not pass, written now so that the frames of a
       // whole run are never held at once.
+      std::string report_error;
       if (o.keep_images && c.verdict != Verdict::Pass) {
         try {
           write_comparison_report(options.report_dir / "scenes" / report_stem(c), c);
         } catch (const std::exception& e) {
-          s.report_errors.push_back(e.what());
+          report_error = e.what();
         }
       }
       c.engine_images.clear();
       c.reference_images.clear();
+      const std::lock_guard<std::mutex> lock(mutex);
+      if (!report_error.empty()) s.report_errors.push_back(report_error);
       switch (c.verdict) {
         case Verdict::Pass: ++s.passed; break;
         case Verdict::Fail: ++s.failed; break;
         case Verdict::KnownDefect: ++s.known_defects; break;
         case Verdict::Error: ++s.errors; break;
       }
-      if (progress) progress(c, s.results.size(), total);
+      s.results[i] = std::move(c);
+      ++done;
+      if (progress) progress(s.results[i], done, jobs.size());
     }
-  }
+  };
+  const int threads = std::max(1, std::min<int>(options.jobs, static_cast<int>(jobs.size())));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (std::thread& t : pool) t.join();
   return s;
 }
 

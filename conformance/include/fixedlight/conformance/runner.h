@@ -14,6 +14,7 @@ namespace fl::conformance {
 struct RunnerOptions {
   std::vector<Driver> drivers{Driver::Llvmpipe};
   double time_limit_seconds = 120.0;
+  int jobs = 1;  // comparisons run at once (each reference is its own child process)
   // The report folder (empty: none). Comparisons that do not pass get their pictures there as
   // they finish (scenes/<scene>.<driver>/, see write_comparison_report); write_report adds the rest.
   std::filesystem::path report_dir;
@@ -34,7 +35,8 @@ struct RunSummary {
   bool ok() const { return failed == 0 && errors == 0 && report_errors.empty(); }
 };
 
-// Runs every scene under every driver; `progress` is called after each comparison.
+// Runs every scene under every driver, `options.jobs` at a time; the results keep the order
+// (driver, then scene). `progress` is called after each comparison, one call at a time.
 RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
                       const std::function<void(const SceneComparison&, std::size_t done, std::size_t total)>&
                           progress = {});
