@@ -107,9 +107,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     problems.push_back(fmt::format("the engine rendered {} frames, the reference {}", c.engine_frames, c.reference_frames));
   for (const PixelDiff& p : c.pixels) {
     if (p.pass()) continue;
-    problems.push_back(fmt::format("frame {}: {:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
-                                   p.frame, 100.0 * p.identical_share(), p.max_lsb(),
-                                   100.0 * p.depth_identical_share(), p.max_depth_diff));
+    problems.push_back(fmt::format("frame {}: {}", p.frame, p.verdict_line()));
     break;
   }
   if (!c.error_mismatches.empty()) {

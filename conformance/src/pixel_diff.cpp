@@ -1,6 +1,8 @@
 // Pixel diffs: engine framebuffers (row 0 at the top) against OSMesa's (row 0 at the bottom).
 #include "fixedlight/conformance/pixel_diff.h"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cstdlib>
 
@@ -39,6 +41,11 @@ bool same_size(const raster::Framebuffer& e, const Frame& r) { return e.width ==
 bool PixelDiff::pass() const {
   return identical_share() >= kPixelIdenticalShare.value && max_lsb() <= kPixelMaxLsb.value &&
          depth_identical_share() >= kDepthIdenticalShare.value && max_depth_diff <= kDepthMaxSteps.value;
+}
+
+std::string PixelDiff::verdict_line() const {
+  return fmt::format("{:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
+                     100.0 * identical_share(), max_lsb(), 100.0 * depth_identical_share(), max_depth_diff);
 }
 
 std::vector<PixelDiff> diff_frames(const std::vector<raster::Framebuffer>& engine, const std::vector<Frame>& reference) {

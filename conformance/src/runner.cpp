@@ -179,9 +179,7 @@ std::string junit_xml(const RunSummary& s) {
     for (const PixelDiff& p : c.pixels) {
       Case f{classname, fmt::format("{} frame {}", stem, p.frame), "", "", "", 0.0};
       if (!p.pass()) {
-        const std::string what = fmt::format("{:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
-                                             100.0 * p.identical_share(), p.max_lsb(),
-                                             100.0 * p.depth_identical_share(), p.max_depth_diff);
+        const std::string what = p.verdict_line();
         if (c.verdict == Verdict::KnownDefect) f.note = "known reference defect: " + what;
         else f.failure = what;
       }

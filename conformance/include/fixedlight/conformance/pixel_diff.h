@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include "fixedlight/conformance/image_io.h"
@@ -36,6 +37,8 @@ struct PixelDiff {
   double depth_identical_share() const { return (has_depth && pixels) ? double(depth_identical) / double(pixels) : 1.0; }
   int max_lsb() const { return std::max(std::max(max_diff[0], max_diff[1]), std::max(max_diff[2], max_diff[3])); }
   bool pass() const;
+  // One line for a verdict: "99.9800% pixels identical, max 1 LSB, depth 100.0000% identical (max 0 steps)".
+  std::string verdict_line() const;
 };
 
 // Frame by frame; a differing frame count is reported by the caller.
