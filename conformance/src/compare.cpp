@@ -26,27 +26,34 @@ std::string_view verdict_name(Verdict v) {
 }
 
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options) {
-  SceneComparison c;
-  c.scene = scene_file.string();
-  c.scene_name = scene_file.filename().string();
-  c.driver = options.driver;
   scenes::Scene scene;
   try {
     scene = scenes::load_scene(scene_file);
   } catch (const scenes::ParseError& e) {
+    SceneComparison c;
+    c.scene = scene_file.string();
+    c.scene_name = scene_file.filename().string();
+    c.driver = options.driver;
     c.verdict = Verdict::Error;
     c.reason = e.what();
     return c;
   }
+  ReferenceOptions ro;
+  ro.driver = options.driver;
+  ro.time_limit_seconds = options.time_limit_seconds;
+  return compare_with_reference(scene_file, scene, run_reference(scene_file, ro), options);
+}
+
+SceneComparison compare_with_reference(const std::filesystem::path& scene_file, const scenes::Scene& scene,
+                                       const ReferenceRun& ref, const CompareOptions& options) {
+  SceneComparison c;
+  c.scene = scene_file.string();
+  c.scene_name = scene_file.filename().string();
+  c.driver = options.driver;
   c.width = scene.window_width;
   c.height = scene.window_height;
   c.calls = scene.calls.size();
   c.frames = scene.frame_ends.size();
-
-  ReferenceOptions ro;
-  ro.driver = options.driver;
-  ro.time_limit_seconds = options.time_limit_seconds;
-  const ReferenceRun ref = run_reference(scene_file, ro);
   c.reference_status = ref.status;
   c.renderer = ref.renderer;
   c.version = ref.version;
@@ -61,6 +68,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   EngineOptions eo;
   eo.keep_draws = !ref.color_sums.empty();
   eo.variations = options.variations;
+  eo.deviations = options.deviations;
   eo.feedback_pass_vbo = true;  // fl32, fl64 and the defect's variation run are diffed as feedback
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, eo);

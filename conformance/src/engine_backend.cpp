@@ -55,6 +55,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
       feedback_(scene.window_height, A == Arithmetic::Float && options.llvmpipe_program && raster::reference_uses_fma()),
       options_(options) {
   machine_.set_variations(options.variations);
+  machine_.set_deviations(options.deviations);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) {
     rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());

@@ -3,6 +3,9 @@
 #include "fixedlight/lighting/equation.h"
 
 #include <cmath>
+#if defined(__SSE__) || defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 #include "fixedlight/lighting/fp_env.h"
 #include "mesa_ops.h"
@@ -42,13 +45,30 @@ constexpr MaterialMask kSceneColorBits(int face) {
 // ------------------------------------------------------------------------------------------
 // Float mode: the program of ffvertex_prog.c build_lighting(), operation by operation.
 
-void light_one_face_float(const LightingKey& key, const mesa::ProgramOps& ops, uint32_t variations, const Vec4f& lit_in_dots,
-                          bool has_att, float att, const Vec4f& ambient, const Vec4f& diffuse,
-                          const Vec4f& specular, Vec4f& col0, Vec4f& col1, bool separate) {
+// Peer deviation 12: reciprocal and reciprocal square root at the 12-bit precision of SSE's
+// RCPSS / RSQRTSS (relative error up to 1.5 * 2^-12), without a Newton step.
+#if defined(__SSE__) || defined(__x86_64__)
+float approx_rsq(float x) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x))); }
+float approx_rcp(float x) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(x))); }
+#else
+float keep_12_bits(float r) {
+  int e = 0;
+  const float m = std::frexp(r, &e);
+  return std::ldexp(std::nearbyint(std::ldexp(m, 12)), e - 12);
+}
+float approx_rsq(float x) { return keep_12_bits(1.0f / std::sqrt(x)); }
+float approx_rcp(float x) { return keep_12_bits(1.0f / x); }
+#endif
+
+// One light's contribution to one face. Returns the factors applied to the light's ambient,
+// diffuse and specular products (x, y, z), which peer deviation 3 needs for its alpha sum.
+Vec4f light_one_face_float(const LightingKey& key, const mesa::ProgramOps& ops, uint32_t variations,
+                           uint32_t deviations, const Vec4f& lit_in_dots, bool has_att, float att,
+                           float ambient_att, const Vec4f& ambient, const Vec4f& diffuse,
+                           const Vec4f& specular, Vec4f& col0, Vec4f& col1, bool separate) {
   Vec4f lit;
-  if (has_att) {
-    // LIT lit, dots; MUL lit, lit, att; MAD col0, lit.x, ambient, col0
-    if (key.shininess_zero && !(variations & kMesaShininessZeroLitExponent)) {
+  if (key.shininess_zero && (!has_att || !(variations & kMesaShininessZeroLitExponent))) {
+    if (has_att) {
       // GL 2.1 2.14.1: with shininess 0 the specular factor is (n.h)^0 = 1 whenever n.VP > 0.
       // Mesa's program keeps dots = (n.VP, n.VP, n.VP, n.VP) under the shininess-zero key and
       // still runs LIT when the light is attenuated or a spot, so its exponent becomes n.VP:
@@ -57,19 +77,31 @@ void light_one_face_float(const LightingKey& key, const mesa::ProgramOps& ops, u
       const float d = lit_in_dots.x;
       lit = {1.0f, mesa::max(d, 0.0f), d > 0.0f ? 1.0f : 0.0f, 1.0f};
     } else {
-      lit = mesa::lit(lit_in_dots, ops, (variations & kLlvmpipePowZeroIsZero) != 0);
-    }
-    lit = {lit.x * att, lit.y * att, lit.z * att, lit.w * att};
-    col0 = {mesa::mad(lit.x, ambient.x, col0.x), mesa::mad(lit.x, ambient.y, col0.y),
-            mesa::mad(lit.x, ambient.z, col0.z), mesa::mad(lit.x, ambient.w, col0.w)};
-  } else {
-    if (!key.shininess_zero) {
-      lit = mesa::lit(lit_in_dots, ops, (variations & kLlvmpipePowZeroIsZero) != 0);
-    } else {
       // emit_degenerate_lit: MAX lit, (0,0,0,1), dots; SLT lit.z, 0, dots.z
       const Vec4f& s = lit_in_dots;
       lit = {mesa::max(0.0f, s.x), mesa::max(0.0f, s.y), mesa::slt(0.0f, s.z), mesa::max(1.0f, s.w)};
     }
+  } else {
+    lit = mesa::lit(lit_in_dots, ops, (variations & kLlvmpipePowZeroIsZero) != 0);
+  }
+  if (!key.shininess_zero && (deviations & (kDevSpecularGatedOnNdotH | kDevSpecularPowTable))) {
+    // Peer deviations 4 and 9: the gate on n.h instead of n.VP; the power from a table.
+    const float y = mesa::max(lit_in_dots.y, 0.0f);
+    const float w = mesa::max(mesa::min(lit_in_dots.w, 128.0f), -128.0f);
+    const bool gate = (deviations & kDevSpecularGatedOnNdotH) ? y > 0.0f : lit_in_dots.x > 0.0f;
+    const float base = (deviations & kDevSpecularPowTable) ? std::floor(y * 255.0f) / 255.0f : y;
+    lit.z = gate ? ops.pow(base, w) : 0.0f;
+  }
+  if ((deviations & kDevEarlyOutSkips) && lit.z < 1e-10f) lit.z = 0.0f;  // peer deviation 11
+  float ambient_factor = 1.0f;
+  if (has_att) {
+    // LIT lit, dots; MUL lit, lit, att; MAD col0, lit.x, ambient, col0
+    lit = {lit.x * att, lit.y * att, lit.z * att, lit.w * att};
+    // Peer deviation 2: the ambient term only attenuated, never spot-weighted.
+    ambient_factor = (deviations & kDevSpotSkipsAmbient) ? ambient_att : lit.x;
+    col0 = {mesa::mad(ambient_factor, ambient.x, col0.x), mesa::mad(ambient_factor, ambient.y, col0.y),
+            mesa::mad(ambient_factor, ambient.z, col0.z), mesa::mad(ambient_factor, ambient.w, col0.w)};
+  } else {
     // ADD col0, ambient, col0
     col0 = {ambient.x + col0.x, ambient.y + col0.y, ambient.z + col0.z, ambient.w + col0.w};
   }
@@ -80,6 +112,7 @@ void light_one_face_float(const LightingKey& key, const mesa::ProgramOps& ops, u
   Vec4f& c1 = separate ? col1 : col0;
   c1 = {mesa::mad(lit.z, specular.x, c1.x), mesa::mad(lit.z, specular.y, c1.y),
         mesa::mad(lit.z, specular.z, c1.z), mesa::mad(lit.z, specular.w, c1.w)};
+  return {ambient_factor, lit.y, lit.z, 0.0f};
 }
 
 void light_vertex_float(const DerivedLighting<float>& d, std::span<const MaterialPair> pvm,
@@ -88,6 +121,11 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
   const bool two = key.two_side;
   const bool separate = key.separate_specular;
   const mesa::ProgramOps ops{d.gallivm, d.gallivm_fused};
+  const uint32_t dev = d.deviations;  // peer deviations: 0 in every normal run
+  const bool approx = (dev & kDevApproximateReciprocals) != 0;
+  auto rsq = [&](float x) { return approx ? approx_rsq(x) : mesa::rsq(x); };
+  auto rcp = [&](float x) { return approx ? approx_rcp(x) : mesa::rcp(x); };
+  auto normalize = [&](const Vec3f& x) { return approx ? x * approx_rsq(ops.dot(x, x)) : ops.normalize(x); };
 
   // get_transformed_normal: eye-space transform, then normalise or rescale.
   Vec3f n = v.normal;
@@ -95,12 +133,14 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
     n = {ops.dot(n, d.normal_rows[0]), ops.dot(n, d.normal_rows[1]), ops.dot(n, d.normal_rows[2])};
   }
   if (key.normalize) {
-    n = ops.normalize(n);
+    n = normalize(n);
   } else if (key.eye_space == key.rescale_normal) {
     // Rescale in eye space, or (object space, no rescale) the identity factor Mesa still applies.
     n = n * d.normal_scale;
   }
 
+  // Peer deviation 8 turns directional lights into far positional ones, which need V.
+  const bool far_directional = (dev & kDevDirectionalAsFarPositional) != 0;
   // get_eye_position: V = modelview * P, all four components (Mesa never divides by w).
   Vec4f V{};
   if (key.needs_eye_position()) {
@@ -112,12 +152,20 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       const float inv_w = 1.0f / V.w;
       V = {V.x * inv_w, V.y * inv_w, V.z * inv_w, 1.0f};
     }
+  } else if (far_directional) {
+    V = key.eye_space ? transform_point(d.eye_from_object, v.position) : v.position;
   }
   Vec3f eye_hat{};
-  if (key.local_viewer) eye_hat = ops.normalize(V.xyz());
+  if (key.local_viewer) {
+    // Peer deviation 7: the eye vector's y taken from x.
+    eye_hat = normalize((dev & kDevLocalViewerTypo) ? Vec3f{V.x, V.x, V.z} : V.xyz());
+  }
 
   Material mat[2] = {material_at(d, pvm, v, kFront), material_at(d, pvm, v, kBack)};
   const MaterialMask varying = key.per_vertex_material | key.color_material;
+  // Peer deviation 5: back faces lit with the front material (and |n.VP|, |n.h| below).
+  const bool back_as_front = two && (dev & kDevTwoSidedAbsFrontMaterial);
+  const int back = back_as_front ? kFront : kBack;
 
   // Initial colours: the scene colour, computed in the program (MAD) when its inputs vary.
   auto scene = [&](int f) -> Vec4f {
@@ -128,30 +176,45 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
             mesa::mad(a.z, m.ambient.z, m.emission.z), m.diffuse.w};
   };
   Vec4f col0 = scene(kFront), col1{0.0f, 0.0f, 0.0f, 1.0f};
-  Vec4f bfc0 = two ? scene(kBack) : Vec4f{}, bfc1{0.0f, 0.0f, 0.0f, 1.0f};
+  Vec4f bfc0 = two ? scene(back) : Vec4f{}, bfc1{0.0f, 0.0f, 0.0f, 1.0f};
   // Output alpha is written once from the scene colour and never again (later writes are .xyz).
-  const float front_alpha = col0.w, back_alpha = bfc0.w;
+  float front_alpha = col0.w, back_alpha = bfc0.w;
+  // Peer deviation 3: alpha as the sum of every term's alpha, clamped at the end.
+  const bool alpha_sum = (dev & kDevAlphaFromColorSum) != 0;
+  auto scene_alpha = [&](int f) { return mat[f].emission.w + d.model_ambient.w * mat[f].ambient.w; };
+  if (alpha_sum) {
+    front_alpha = scene_alpha(kFront);
+    back_alpha = scene_alpha(back);
+  }
+  auto add_alpha = [&](float& alpha, const Vec4f& factors, const DerivedLight<float>& L, const Material& m) {
+    alpha += factors.x * L.ambient.w * m.ambient.w + factors.y * L.diffuse.w * m.diffuse.w +
+             factors.z * L.specular.w * m.specular.w;
+  };
 
   const float front_shininess = mat[kFront].shininess, back_shininess = mat[kBack].shininess;
 
   for (int li = 0; li < key.enabled_lights; ++li) {
     const DerivedLight<float>& L = d.lights[li];
+    const bool directional = L.key.directional && !far_directional;
+    // Peer deviation 8 puts a directional light 1e5 units away along its direction.
+    const Vec3f light_pos = L.key.directional ? L.direction * 1e5f : L.position.xyz();
     Vec3f vp;
     float dist_sq = 0.0f, dist_rsq = 0.0f;
-    if (L.key.directional) {
+    if (directional) {
       vp = L.direction;
     } else {
       // SUB VPpli, Ppli, V; DP3 dist, VPpli, VPpli; RSQ dist, dist; MUL VPpli, VPpli, dist
-      const Vec3f diff{L.position.x - V.x, L.position.y - V.y, L.position.z - V.z};
+      const Vec3f diff{light_pos.x - V.x, light_pos.y - V.y, light_pos.z - V.z};
       dist_sq = ops.dot(diff, diff);
-      dist_rsq = mesa::rsq(dist_sq);
+      dist_rsq = rsq(dist_sq);
       vp = diff * dist_rsq;
     }
 
     // calculate_light_attenuation
     bool has_att = false;
-    float att = 1.0f;
-    if (L.key.spot) {
+    float att = 1.0f, distance_att = 1.0f;
+    // Peer deviation 1: no spot factor for a directional light.
+    if (L.key.spot && !(L.key.directional && (dev & kDevDirectionalSpotIgnored))) {
       // DP3 spot, -VPpli, spotdir; SLT slt, cos_cutoff, spot; ABS; POW spot, exponent; MUL
       const float spot = ops.dot(-vp, L.spot_direction);
       // GL 2.1 2.14.1: the cone includes its edge (dot >= cos cutoff); Mesa's SLT is strict (a
@@ -161,26 +224,28 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       att = inside * ops.pow(std::fabs(spot), L.spot_exponent);
       has_att = true;
     }
-    if (L.key.attenuated && !L.key.directional) {
+    if (L.key.attenuated && !directional) {
       // The program's RCP(RSQ(d^2)) is rewritten to SQRT(d^2) by nir_opt_algebraic, so
       // d = sqrtf(d^2) and the distance vector is (rsq(d^2) * d, d, d * d) -- its first
       // component is close to, not exactly, 1. Then DP3 with (c, l, q) and RCP.
       const float d1 = std::sqrt(dist_sq);
       // gallivm's scalar NIR also folds sqrt(a) * sqrt(a) to |a|: its d*d is d^2 itself.
       const Vec3f dvec{dist_rsq * d1, d1, ops.gallivm ? std::fabs(dist_sq) : d1 * d1};
-      const float denom_inv = mesa::rcp(ops.dot(L.attenuation, dvec));
-      att = has_att ? denom_inv * att : denom_inv;
+      distance_att = rcp(ops.dot(L.attenuation, dvec));
+      att = has_att ? distance_att * att : distance_att;
       has_att = true;
     }
+    // Peer deviation 11: the whole light skipped when its attenuation is small.
+    if ((dev & kDevEarlyOutSkips) && has_att && att < 1e-3f) continue;
 
     Vec3f half{};
     if (!key.shininess_zero) {
       if (key.local_viewer) {
-        half = ops.normalize(vp - eye_hat);
-      } else if (L.key.directional) {
+        half = normalize(vp - eye_hat);
+      } else if (directional) {
         half = L.half_infinite;
       } else {
-        half = ops.normalize(vp + Vec3f{0.0f, 0.0f, 1.0f});
+        half = normalize(vp + d.eye_z);  // d.eye_z is (0, 0, 1) whenever V is in eye space
       }
     }
 
@@ -201,26 +266,38 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       if (!(varying & material_bit(p, f))) return pre;
       return {light.x * mvalue.x, light.y * mvalue.y, light.z * mvalue.z, light.w * mvalue.w};
     };
-    light_one_face_float(key, ops, d.variations, dots, has_att, att,
-                         prod(kFront, MaterialProperty::Ambient, L.ambient, mat[kFront].ambient, L.ambient_product[kFront]),
-                         prod(kFront, MaterialProperty::Diffuse, L.diffuse, mat[kFront].diffuse, L.diffuse_product[kFront]),
-                         prod(kFront, MaterialProperty::Specular, L.specular, mat[kFront].specular, L.specular_product[kFront]),
-                         col0, col1, separate);
+    const Vec4f front_factors = light_one_face_float(
+        key, ops, d.variations, dev, dots, has_att, att, distance_att,
+        prod(kFront, MaterialProperty::Ambient, L.ambient, mat[kFront].ambient, L.ambient_product[kFront]),
+        prod(kFront, MaterialProperty::Diffuse, L.diffuse, mat[kFront].diffuse, L.diffuse_product[kFront]),
+        prod(kFront, MaterialProperty::Specular, L.specular, mat[kFront].specular, L.specular_product[kFront]),
+        col0, col1, separate);
+    if (alpha_sum) add_alpha(front_alpha, front_factors, L, mat[kFront]);
     if (two) {
       // The back face negates the dot products; dots.w becomes the back shininess.
-      const Vec4f bdots{-dots.x, -dots.y, -dots.w, -dots.z};
+      Vec4f bdots{-dots.x, -dots.y, -dots.w, -dots.z};
+      if (back_as_front) {
+        bdots = {std::fabs(dots.x), std::fabs(dots.y), dots.z, dots.w};
+        if (key.shininess_zero) bdots.z = bdots.w = bdots.x;
+      }
       // GL 2.1 2.14.1 (two-sided): the back colour uses the back material. Mesa's program
       // computes per-vertex back products with an X-only write mask (ffvertex_prog.c
       // build_lighting, `emit_op2(p, OPCODE_MUL, tmp, 1, ...)`), a known reference defect; the
       // engine follows the spec and multiplies all components.
-      light_one_face_float(key, ops, d.variations, bdots, has_att, att,
-                           prod(kBack, MaterialProperty::Ambient, L.ambient, mat[kBack].ambient, L.ambient_product[kBack]),
-                           prod(kBack, MaterialProperty::Diffuse, L.diffuse, mat[kBack].diffuse, L.diffuse_product[kBack]),
-                           prod(kBack, MaterialProperty::Specular, L.specular, mat[kBack].specular, L.specular_product[kBack]),
-                           bfc0, bfc1, separate);
+      const Vec4f back_factors = light_one_face_float(
+          key, ops, d.variations, dev, bdots, has_att, att, distance_att,
+          prod(back, MaterialProperty::Ambient, L.ambient, mat[back].ambient, L.ambient_product[back]),
+          prod(back, MaterialProperty::Diffuse, L.diffuse, mat[back].diffuse, L.diffuse_product[back]),
+          prod(back, MaterialProperty::Specular, L.specular, mat[back].specular, L.specular_product[back]),
+          bfc0, bfc1, separate);
+      if (alpha_sum) add_alpha(back_alpha, back_factors, L, mat[back]);
     }
   }
 
+  if (alpha_sum) {
+    front_alpha = clamp_color(Vec4f{0.0f, 0.0f, 0.0f, front_alpha}).w;
+    back_alpha = clamp_color(Vec4f{0.0f, 0.0f, 0.0f, back_alpha}).w;
+  }
   col0.w = front_alpha;
   bfc0.w = back_alpha;
   col1.w = 1.0f;

@@ -100,6 +100,7 @@ GLError light_fv(LightingState& s, uint32_t light, uint32_t pname, std::span<con
       // ... and the spot direction by the upper 3x3 of the modelview (Mesa: TRANSFORM_DIRECTION).
       const Vec3<T> obj{T(p[0]), T(p[1]), T(p[2])};
       L.spot_direction_eye = cast3<double>(transform_direction(eye_from_object, obj));
+      L.spot_direction_object = cast3<double>(obj);
       break;
     }
     case GL_SPOT_EXPONENT:

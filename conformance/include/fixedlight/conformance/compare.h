@@ -13,6 +13,7 @@
 #include "fixedlight/conformance/pixel_diff.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/vertex_diff.h"
+#include "fixedlight/scenes/scene.h"
 
 namespace fl::conformance {
 
@@ -22,6 +23,9 @@ struct CompareOptions {
   // lighting::Variation bits for the engine: to explore how a reference quirk explains a
   // difference (`fixedlight compare --variation NAME`); never set by the conformance runner.
   uint32_t variations = 0;
+  // lighting::PeerDeviation bits: the engine makes another implementation's mistake, to prove
+  // the corpus catches it (the deviation-detection test). Never set by the CLI or the runner.
+  uint32_t deviations = 0;
   // Keep both backends' frames in the comparison, for write_comparison_report.
   bool keep_images = false;
 };
@@ -59,6 +63,10 @@ struct SceneComparison {
 };
 
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options);
+// The same against a reference run already made (`ref` from run_reference with options.driver),
+// so that one reference run can serve several engine configurations.
+SceneComparison compare_with_reference(const std::filesystem::path& scene_file, const scenes::Scene& scene,
+                                       const ReferenceRun& ref, const CompareOptions& options);
 
 void print_comparison(std::ostream& os, const SceneComparison& c);
 nlohmann::json comparison_json(const SceneComparison& c);

@@ -30,6 +30,7 @@ struct EngineOptions {
   bool keep_draws = false;
   bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
+  uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test
   bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
   // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
   // (FLUSH_VERTICES), which the render pass does not have. Off for runs whose pixels are compared.

@@ -10,6 +10,7 @@
 #include <string>
 #include <string_view>
 
+#include "fixedlight/lighting/deviation.h"
 #include "fixedlight/lighting/gl_error.h"
 #include "fixedlight/lighting/state.h"
 #include "fixedlight/lighting/vecmath.h"
@@ -109,6 +110,7 @@ template <class T>
 struct DerivedLighting {
   LightingKey key{};
   uint32_t variations = 0;  // Variation bits
+  uint32_t deviations = 0;  // PeerDeviation bits (deviation.h; the float mode only)
   bool gallivm = false;     // see BatchTraits
   bool gallivm_fused = true;
   std::array<DerivedLight<T>, kMaxLights> lights{};  // the enabled ones, ascending, first key.enabled_lights
@@ -127,6 +129,7 @@ struct DerivedLighting {
 struct BatchTraits {
   MaterialMask per_vertex_material = 0;
   uint32_t variations = 0;  // Variation bits (off in every normal run)
+  uint32_t deviations = 0;  // PeerDeviation bits (only the test suite sets them)
   // The float mode's program as llvmpipe's gallivm JIT runs it (z-first dot products,
   // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
   bool gallivm = false;

@@ -52,6 +52,9 @@ struct Light {
   Vec4f specular{0.0f, 0.0f, 0.0f, 1.0f};  // (1,1,1,1) for GL_LIGHT0
   Vec4d position_eye{0.0, 0.0, 1.0, 0.0};
   Vec3d spot_direction_eye{0.0, 0.0, -1.0};
+  // The spot direction as the glLight call gave it, before the modelview; only peer deviation
+  // 10 (deviation.h) reads it.
+  Vec3d spot_direction_object{0.0, 0.0, -1.0};
   float spot_exponent = 0.0f;
   float spot_cutoff = 180.0f;
   float constant_attenuation = 1.0f;

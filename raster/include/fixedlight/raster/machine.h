@@ -86,6 +86,8 @@ class Machine {
   // lighting::Variation bits: the reference's quirks, for proving known defects (0 normally).
   void set_variations(uint32_t v) { variations_ = v; }
   uint32_t variations() const { return variations_; }
+  // lighting::PeerDeviation bits: only the test suite sets them (lighting/deviation.h).
+  void set_deviations(uint32_t d) { deviations_ = d; }
   // Float mode: run the lighting program as llvmpipe's JIT does (see lighting::BatchTraits).
   void set_llvmpipe_program(bool on) { llvmpipe_program_ = on; }
 
@@ -211,6 +213,7 @@ class Machine {
   std::vector<lighting::MaterialPair> pending_materials_;  // current material per vertex
   lighting::MaterialMask pending_material_mask_ = 0;       // set by glMaterial in Begin/End
   uint32_t variations_ = 0;
+  uint32_t deviations_ = 0;
   bool llvmpipe_program_ = false;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;
