@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/engine_backend.h"
 #include "fixedlight/conformance/image_io.h"
@@ -172,12 +174,27 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   o.jobs = out.jobs;
   if (driver == "both") o.drivers = {fc::Driver::Llvmpipe, fc::Driver::Softpipe};
   else o.drivers = {parse_driver(driver)};
-  const fc::RunSummary s = fc::run_scenes(scenes, o, [](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
-    std::cout << fmt::format("[{}/{}] {} ({}): {}\n", done, total, c.scene_name, fc::driver_name(c.driver),
-                             fc::verdict_name(c.verdict))
+  // On a terminal, one progress bar redrawn in place, with every comparison that does not pass
+  // printed above it as it finishes; otherwise (logs, CI) one plain line per comparison.
+  const bool terminal = isatty(STDOUT_FILENO) != 0;
+  std::size_t failed = 0, defects = 0;
+  const fc::RunSummary s = fc::run_scenes(scenes, o, [&](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
+    const std::string line = fmt::format("[{}/{}] {} ({}): {}", done, total, c.scene_name, fc::driver_name(c.driver),
+                                         fc::verdict_name(c.verdict));
+    if (!terminal) {
+      std::cout << line << "\n" << std::flush;
+      return;
+    }
+    failed += c.verdict == fc::Verdict::Fail || c.verdict == fc::Verdict::Error;
+    defects += c.verdict == fc::Verdict::KnownDefect;
+    if (c.verdict == fc::Verdict::Fail || c.verdict == fc::Verdict::Error) std::cout << "\r\033[K" << line << "\n";
+    constexpr std::size_t kWidth = 40;
+    const std::size_t filled = total ? done * kWidth / total : kWidth;
+    std::cout << fmt::format("\r\033[K[{}{}] {}/{}, {} failed, {} known defects: {}", std::string(filled, '#'),
+                             std::string(kWidth - filled, '.'), done, total, failed, defects, c.scene_name)
               << std::flush;
   });
-  std::cout << "\n";
+  std::cout << (terminal ? "\r\033[K" : "\n");
   fc::print_summary(std::cout, s);
   for (const std::string& e : s.report_errors) std::cerr << "fixedlight conform: " << e << "\n";
   try {

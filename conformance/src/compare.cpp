@@ -25,6 +25,22 @@ std::string_view verdict_name(Verdict v) {
   return "?";
 }
 
+ComparisonFigures figures(const SceneComparison& c) {
+  ComparisonFigures f;
+  const VertexDiff& d = c.float_diff;
+  f.vertices = d.vertices;
+  for (int q : {kR, kG, kB, kA}) {
+    f.max_vertex_error = std::max(f.max_vertex_error, d.stats[q].max_abs);
+    f.max_vertex_ulps = std::max(f.max_vertex_ulps, d.stats[q].max_ulps);
+  }
+  for (const PixelDiff& p : c.pixels) {
+    f.pixels += p.pixels;
+    f.identical_pixels += p.identical;
+    f.max_lsb = std::max(f.max_lsb, p.max_lsb());
+  }
+  return f;
+}
+
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options) {
   scenes::Scene scene;
   try {
@@ -323,6 +339,14 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   j["engine_seconds"] = c.engine_seconds;
   j["verdict"] = verdict_name(c.verdict);
   j["reason"] = c.reason;
+  const ComparisonFigures f = figures(c);
+  j["summary"] = {{"vertices", f.vertices},
+                  {"max_vertex_error", f.max_vertex_error},
+                  {"max_vertex_ulps", f.max_vertex_ulps},
+                  {"pixels", f.pixels},
+                  {"identical_pixels", f.identical_pixels},
+                  {"identical_share", f.identical_share()},
+                  {"max_lsb", f.max_lsb}};
   j["calls_with_errors"] = c.calls_with_errors;
   j["error_mismatches"] = nlohmann::json::array();
   for (const ErrorMismatch& m : c.error_mismatches)

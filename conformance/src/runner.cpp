@@ -104,17 +104,31 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
 }
 
 void print_summary(std::ostream& os, const RunSummary& s) {
-  os << fmt::format("{:<44} {:<9} {:>8} {:>11} {:>9}  {}\n", "scene", "driver", "vertices", "max colour",
-                    "max ulps", "status");
+  std::size_t w = 5;
+  for (const SceneComparison& c : s.results) w = std::max(w, c.scene_name.size());
+  os << fmt::format("{:<{}} {:<9} {:>8} {:>9} {:>11} {:>10} {:>4}  {}\n", "scene", w, "driver", "vertices", "pixels",
+                    "max vertex", "identical", "LSB", "status");
   for (const SceneComparison& c : s.results) {
-    const VertexDiff& d = c.float_diff;
-    os << fmt::format("{:<44} {:<9} {:>8} {:>11.3e} {:>9.0f}  {}\n", c.scene_name, driver_name(c.driver), d.vertices,
-                      std::max({d.stats[kR].max_abs, d.stats[kG].max_abs, d.stats[kB].max_abs, d.stats[kA].max_abs}),
-                      std::max({d.stats[kR].max_ulps, d.stats[kG].max_ulps, d.stats[kB].max_ulps, d.stats[kA].max_ulps}),
-                      c.verdict == Verdict::Pass ? std::string("pass")
-                                                 : std::string(verdict_name(c.verdict)) + ": " + c.reason);
+    const ComparisonFigures f = figures(c);
+    const std::string share = f.pixels_compared() ? fmt::format("{:.4f}%", 100.0 * f.identical_share()) : "-";
+    const std::string lsb = f.pixels_compared() ? fmt::format("{}", f.max_lsb) : "-";
+    os << fmt::format("{:<{}} {:<9} {:>8} {:>9} {:>11.3e} {:>10} {:>4}  {}\n", c.scene_name, w, driver_name(c.driver),
+                      f.vertices, f.pixels, f.max_vertex_error, share, lsb, verdict_name(c.verdict));
   }
-  os << fmt::format("{} comparisons: {} pass, {} known reference defects, {} fail, {} errors\n", s.results.size(),
+  // The reasons, failures apart from the listed reference defects.
+  auto list = [&](const char* title, auto keep) {
+    bool any = false;
+    for (const SceneComparison& c : s.results) {
+      if (!keep(c.verdict)) continue;
+      if (!any) os << "\n" << title << ":\n";
+      any = true;
+      os << fmt::format("  {} ({}): {}\n", c.scene_name, driver_name(c.driver), c.reason);
+    }
+  };
+  list("Failures and errors", [](Verdict v) { return v == Verdict::Fail || v == Verdict::Error; });
+  list("Known reference defects (listed in conformance/known_defects.json)",
+       [](Verdict v) { return v == Verdict::KnownDefect; });
+  os << fmt::format("\n{} comparisons: {} pass, {} known reference defects, {} fail, {} errors\n", s.results.size(),
                     s.passed, s.known_defects, s.failed, s.errors);
 }
 

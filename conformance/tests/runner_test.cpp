@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <set>
+#include <sstream>
 
 #include "fixedlight/conformance/runner.h"
 
@@ -50,4 +51,49 @@ TEST_CASE("JUnit XML: a case per scene for vertices and per frame for pixels", "
   CHECK_THAT(xml, Catch::Contains("<error message=\"reference crashed\"/>"));
   // The failing frame is reported once, on the frame, not again on the vertices.
   CHECK_THAT(xml, Catch::Contains("name=\"b&lt;&amp;&gt; vertices\" time=\"0.000\"/>"));
+}
+
+TEST_CASE("the summary table: figures per comparison, failures apart from known defects", "[conformance][runner]") {
+  fc::RunSummary s;
+  fc::SceneComparison pass;
+  pass.scene_name = "a_long_scene_name_that_is_wider_than_forty_four_characters.scn";
+  pass.verdict = fc::Verdict::Pass;
+  pass.float_diff.vertices = 12;
+  pass.float_diff.stats[fc::kG].max_abs = 2.5e-7;
+  pass.pixels.resize(2);
+  for (auto& p : pass.pixels) p.pixels = 100, p.identical = 99, p.within_one = 100, p.max_diff[2] = 1;
+  fc::SceneComparison fail = pass;
+  fail.scene_name = "b.scn";
+  fail.verdict = fc::Verdict::Fail;
+  fail.reason = "3 vertices outside tolerance";
+  fc::SceneComparison defect = pass;
+  defect.scene_name = "c.scn";
+  defect.verdict = fc::Verdict::KnownDefect;
+  defect.reason = "some-defect: explained";
+  defect.pixels.clear();
+  s.results = {pass, fail, defect};
+  s.passed = s.failed = s.known_defects = 1;
+
+  const fc::ComparisonFigures f = fc::figures(pass);
+  CHECK(f.vertices == 12);
+  CHECK(f.pixels == 200);
+  CHECK(f.identical_pixels == 198);
+  CHECK(f.identical_share() == Approx(0.99));
+  CHECK(f.max_lsb == 1);
+  CHECK(f.max_vertex_error == 2.5e-7);
+
+  std::ostringstream os;
+  fc::print_summary(os, s);
+  const std::string text = os.str();
+  CHECK_THAT(text, Catch::Contains("vertices    pixels  max vertex  identical  LSB  status"));
+  CHECK_THAT(text, Catch::Contains(pass.scene_name + " llvmpipe        12       200   2.500e-07   99.0000%    1  pass"));
+  // No pixels compared: dashes, not a made-up 100%.
+  CHECK_THAT(text, Catch::Contains("-    -  known reference defect"));
+  const auto failures = text.find("Failures and errors:\n  b.scn (llvmpipe): 3 vertices outside tolerance");
+  const auto defects = text.find("Known reference defects (listed in conformance/known_defects.json):\n"
+                                 "  c.scn (llvmpipe): some-defect: explained");
+  CHECK(failures != std::string::npos);
+  CHECK(defects != std::string::npos);
+  CHECK(failures < defects);
+  CHECK_THAT(text, Catch::Contains("3 comparisons: 1 pass, 1 known reference defects, 1 fail, 0 errors"));
 }

@@ -62,6 +62,18 @@ struct SceneComparison {
   std::vector<Frame> reference_images;
 };
 
+// The figures of one comparison that the summary table, the JSON and the HTML report show.
+struct ComparisonFigures {
+  std::size_t vertices = 0;          // compared (float mode)
+  double max_vertex_error = 0.0;     // largest colour difference of any channel (float mode)
+  double max_vertex_ulps = 0.0;
+  uint64_t pixels = 0, identical_pixels = 0;  // over every compared frame
+  int max_lsb = 0;                   // largest channel difference of any pixel
+  bool pixels_compared() const { return pixels != 0; }
+  double identical_share() const { return pixels ? double(identical_pixels) / double(pixels) : 1.0; }
+};
+ComparisonFigures figures(const SceneComparison& c);
+
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options);
 // The same against a reference run already made (`ref` from run_reference with options.driver),
 // so that one reference run can serve several engine configurations.
