@@ -8,6 +8,7 @@
 #endif
 
 #include "fixedlight/lighting/fp_env.h"
+#include "fixedlight/lighting/terms.h"
 #include "mesa_ops.h"
 
 namespace fl::lighting {
@@ -316,85 +317,101 @@ Vec3d unit(const Vec3d& v) {
   return v * (1.0 / len);
 }
 
+Vec3d rgb(const Vec4f& c) { return {double(c.x), double(c.y), double(c.z)}; }
+
 void light_vertex_spec(const DerivedLighting<double>& d, std::span<const MaterialPair> pvm,
                        const LightingInput<double>& v, LitColor<double>& out) {
-  const LightingKey& key = d.key;
-  // 2.11.3: n_eye = n M^-1 over the upper-left 3x3; then rescale by f, then normalise.
-  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]),
-          dot(v.normal, d.normal_rows[2])};
-  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
-  if (key.normalize) n = unit(n);
-
-  // The vertex in eye coordinates, as a homogeneous point.
-  const Vec4d V = transform_point(d.eye_from_object, v.position);
-  const bool v_finite = V.w != 0.0;
-  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
-
-  for (int face = 0; face < (key.two_side ? 2 : 1); ++face) {
-    const Material m = material_at(d, pvm, v, face);
-    const Vec3d nf = face == kFront ? n : -n;  // 2.14.1: back faces light with -n
-    Vec3d primary{double(m.emission.x), double(m.emission.y), double(m.emission.z)};
-    primary = primary + mul(Vec3d{double(m.ambient.x), double(m.ambient.y), double(m.ambient.z)},
-                            d.model_ambient.xyz());
-    Vec3d secondary{0, 0, 0};
-    for (int li = 0; li < key.enabled_lights; ++li) {
-      const DerivedLight<double>& L = d.lights[li];
-      // VP_pli: from V to the light, as a unit vector; its length for attenuation.
-      Vec3d vp;
-      double distance = 0.0;
-      if (L.key.directional) {
-        vp = L.direction;
-      } else if (v_finite) {
-        const Vec3d diff = L.position.xyz() - v3;
-        distance = length(diff);
-        vp = diff * (1.0 / distance);
-      } else {
-        vp = unit(-V.xyz());  // V at infinity: the vector to the light points away from it
-        distance = INFINITY;
-      }
-      double att = 1.0;
-      if (!L.key.directional) {
-        att = 1.0 / (L.attenuation.x + L.attenuation.y * distance +
-                     L.attenuation.z * distance * distance);
-      }
-      double spot = 1.0;
-      if (L.key.spot) {
-        const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
-        spot = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
-      }
-      const double ndotvp = std::max(dot(nf, vp), 0.0);
-      // h = VP_pli + VP_e, VP_e = (0, 0, 1) or the unit vector from V to the eye.
-      // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0; otherwise there is no specular term at
-      // all, and the half vector (which may then be the zero vector) is not needed.
-      double specular_factor = 0.0;
-      if (ndotvp != 0.0) {
-        const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
-        const Vec3d h = unit(vp + ve);
-        const double ndoth = std::max(dot(nf, h), 0.0);
-        specular_factor = std::pow(ndoth, double(m.shininess));
-      }
-      const double k = att * spot;
-      const Vec3d a = mul(L.ambient.xyz(), Vec3d{double(m.ambient.x), double(m.ambient.y), double(m.ambient.z)});
-      const Vec3d dd = mul(L.diffuse.xyz(), Vec3d{double(m.diffuse.x), double(m.diffuse.y), double(m.diffuse.z)});
-      const Vec3d s = mul(L.specular.xyz(), Vec3d{double(m.specular.x), double(m.specular.y), double(m.specular.z)});
-      primary = primary + (a + dd * ndotvp) * k;
-      const Vec3d spec_term = s * (k * specular_factor);
-      if (key.separate_specular) {
-        secondary = secondary + spec_term;
-      } else {
-        primary = primary + spec_term;
-      }
-    }
-    out.primary[face] = {primary.x, primary.y, primary.z, double(m.diffuse.w)};
-    out.secondary[face] = {secondary.x, secondary.y, secondary.z, 1.0};
+  for (int face = 0; face < (d.key.two_side ? 2 : 1); ++face) {
+    const VertexTerms t = vertex_terms(d, pvm, v, face);
+    out.primary[face] = t.primary;
+    out.secondary[face] = t.secondary;
   }
-  if (!key.two_side) {
+  if (!d.key.two_side) {
     out.primary[kBack] = out.primary[kFront];
     out.secondary[kBack] = out.secondary[kFront];
   }
 }
 
 }  // namespace
+
+VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const MaterialPair> pvm,
+                         const LightingInput<double>& v, int face) {
+  const LightingKey& key = d.key;
+  VertexTerms t;
+  t.face = face;
+  t.separate_specular = key.separate_specular;
+  // 2.11.3: n_eye = n M^-1 over the upper-left 3x3; then rescale by f, then normalise.
+  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
+  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
+  if (key.normalize) n = unit(n);
+  if (face == kBack) n = -n;  // 2.14.1: back faces light with -n
+
+  // The vertex in eye coordinates, as a homogeneous point.
+  const Vec4d V = transform_point(d.eye_from_object, v.position);
+  const bool v_finite = V.w != 0.0;
+  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
+
+  const Material m = material_at(d, pvm, v, face);
+  t.emission = rgb(m.emission);
+  t.scene_ambient = mul(rgb(m.ambient), d.model_ambient.xyz());
+  t.alpha = double(m.diffuse.w);
+  Vec3d primary = t.emission + t.scene_ambient;
+  Vec3d secondary{0, 0, 0};
+  for (int li = 0; li < key.enabled_lights; ++li) {
+    const DerivedLight<double>& L = d.lights[li];
+    LightTerms& lt = t.light[t.lights++];
+    lt.light = L.index;
+    lt.directional = L.key.directional;
+    lt.spot = L.key.spot;
+    // VP_pli: from V to the light, as a unit vector; its length for attenuation.
+    Vec3d vp;
+    if (L.key.directional) {
+      vp = L.direction;
+    } else if (v_finite) {
+      const Vec3d diff = L.position.xyz() - v3;
+      lt.distance = length(diff);
+      vp = diff * (1.0 / lt.distance);
+    } else {
+      vp = unit(-V.xyz());  // V at infinity: the vector to the light points away from it
+      lt.distance = INFINITY;
+    }
+    if (!L.key.directional) {
+      lt.attenuation = 1.0 / (L.attenuation.x + L.attenuation.y * lt.distance +
+                              L.attenuation.z * lt.distance * lt.distance);
+    }
+    if (L.key.spot) {
+      const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
+      lt.spot_factor = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
+    }
+    lt.n_dot_vp = std::max(dot(n, vp), 0.0);
+    // h = VP_pli + VP_e, VP_e = (0, 0, 1) or the unit vector from V to the eye.
+    // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0; otherwise there is no specular term at
+    // all, and the half vector (which may then be the zero vector) is not needed.
+    if (lt.n_dot_vp != 0.0) {
+      const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+      const Vec3d h = unit(vp + ve);
+      lt.n_dot_h = std::max(dot(n, h), 0.0);
+      lt.specular_factor = std::pow(lt.n_dot_h, double(m.shininess));
+    }
+    const double k = lt.attenuation * lt.spot_factor;
+    const Vec3d a = mul(L.ambient.xyz(), rgb(m.ambient));
+    const Vec3d dd = mul(L.diffuse.xyz(), rgb(m.diffuse));
+    const Vec3d s = mul(L.specular.xyz(), rgb(m.specular));
+    lt.ambient = a * k;
+    lt.diffuse = dd * (lt.n_dot_vp * k);
+    lt.primary_part = (a + dd * lt.n_dot_vp) * k;
+    lt.specular_part = lt.specular = s * (k * lt.specular_factor);
+    primary = primary + lt.primary_part;
+    if (key.separate_specular) {
+      secondary = secondary + lt.specular_part;
+    } else {
+      primary = primary + lt.specular_part;
+    }
+  }
+  t.primary = {primary.x, primary.y, primary.z, t.alpha};
+  t.secondary = {secondary.x, secondary.y, secondary.z, 1.0};
+  return t;
+}
 
 template <Arithmetic A>
 void light_vertices(const DerivedLighting<Scalar<A>>& derived,

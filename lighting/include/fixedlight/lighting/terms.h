@@ -1,0 +1,45 @@
+// The lighting equation of one vertex and one face split into its terms (GL 2.1 section 2.14.1,
+// in double precision): emission, the scene ambient, and per light its ambient, diffuse and
+// specular terms with the factors that scaled them. The spec mode sums exactly these terms, and
+// the conformance report uses them to say which term explains a difference from OSMesa.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "fixedlight/lighting/equation.h"
+
+namespace fl::lighting {
+
+struct LightTerms {
+  int light = 0;                // GL_LIGHT0 + light
+  bool directional = false, spot = false;
+  double attenuation = 1.0;     // 1 / (c + l d + q d^2); 1 for a directional light
+  double spot_factor = 1.0;     // (max(-VP.s, 0))^exponent inside the cone, 0 outside, 1 without spot
+  double n_dot_vp = 0.0;        // max(n . VP, 0)
+  double n_dot_h = 0.0;         // max(n . h, 0), when n . VP > 0
+  double specular_factor = 0.0; // f_i (n . h)^shininess
+  double distance = 0.0;        // |VP| before normalising; 0 for a directional light
+  // The terms, with attenuation * spot factor applied (rgb):
+  Vec3d ambient{}, diffuse{}, specular{};
+  // The light's part of the primary colour as the spec mode sums it: (a + d n.VP) * k, and its
+  // specular part s * (k f (n.h)^shininess) (primary colour or, separate, secondary colour).
+  Vec3d primary_part{}, specular_part{};
+};
+
+struct VertexTerms {
+  int face = kFront;
+  Vec3d emission{};
+  Vec3d scene_ambient{};        // a_cs * a_cm
+  double alpha = 1.0;           // the diffuse material alpha
+  int lights = 0;               // entries of `light` in use
+  std::array<LightTerms, kMaxLights> light{};
+  bool separate_specular = false;
+  Vec4d primary{}, secondary{}; // the unclamped sums, exactly the spec mode's LitColor
+};
+
+// The terms of one vertex and face, from spec-mode derived state (derive<Arithmetic::Spec>).
+VertexTerms vertex_terms(const DerivedLighting<double>& derived, std::span<const MaterialPair> per_vertex_materials,
+                         const LightingInput<double>& vertex, int face);
+
+}  // namespace fl::lighting
