@@ -87,11 +87,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   eo.deviations = options.deviations;
   eo.feedback_pass_vbo = true;  // fl32, fl64 and the defect's variation run are diffed as feedback
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
-  const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, eo);
+  EngineOptions so = eo;  // the spec run keeps its draws' lighting inputs for the attribution
+  so.keep_draws = so.keep_draws || options.attribute;
+  so.keep_lighting_inputs = options.attribute;
+  const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, so);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   c.float_diff = diff_vertices(Arithmetic::Float, options.driver, fl32.feedback, ref.feedback);
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, fl64.feedback, ref.feedback);
+  if (options.attribute) c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
   if (!ref.color_sums.empty()) {
     c.float_sums = diff_color_sums(options.driver, fl32.draws, ref.color_sums);
     c.spec_sums = diff_color_sums(options.driver, fl64.draws, ref.color_sums);
@@ -297,14 +301,15 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
     print_sums(os, "float", c.float_sums);
     print_sums(os, "spec", c.spec_sums);
   }
-  if (c.driver == Driver::Llvmpipe)
+  if (c.driver == Driver::Llvmpipe) {
     os << fmt::format("pixels: {} frames (reference {})\n", c.engine_frames, c.reference_frames);
-  if (c.unmodelled_vbo_splits)
-    os << fmt::format("  note: {} vertex-format upgrade(s) inside glBegin/glEnd: the reference's vbo split those "
-                      "primitives into two draws, the engine draws them whole (vbo_model.h)\n",
-                      c.unmodelled_vbo_splits);
-  else
+    if (c.unmodelled_vbo_splits)
+      os << fmt::format("  note: {} vertex-format upgrade(s) inside glBegin/glEnd: the reference's vbo split those "
+                        "primitives into two draws, the engine draws them whole (vbo_model.h)\n",
+                        c.unmodelled_vbo_splits);
+  } else {
     os << "pixels: not compared (the rasterizer reproduces llvmpipe, not softpipe)\n";
+  }
   for (const PixelDiff& p : c.pixels) {
     os << fmt::format("  frame {}: {} pixels, {:.4f}% identical, {:.4f}% within 1 LSB, max diff r/g/b/a {}/{}/{}/{}, "
                       "coverage mismatches {:.4f}%\n",
@@ -320,6 +325,17 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                         p.max_depth_diff ? fmt::format(" at ({}, {}): engine {:#08x} reference {:#08x}", p.worst_depth_x,
                                                        p.worst_depth_y, p.worst_depth_engine, p.worst_depth_reference)
                                          : std::string());
+  }
+  bool attributed_heading = false;
+  for (const Attribution& a : c.attributions) {
+    if (a.pair.color_error <= 0.0 || (!a.attributed && a.note.empty())) continue;
+    if (!attributed_heading) os << "why the worst vertices differ (float mode; the engine's colour split into terms):\n";
+    attributed_heading = true;
+    const auto& e = a.pair.engine.color;
+    const auto& r = a.pair.reference.color;
+    os << fmt::format("  stream index {}: engine ({:.7g}, {:.7g}, {:.7g}, {:.7g}) reference ({:.7g}, {:.7g}, {:.7g}, {:.7g})\n",
+                      a.pair.stream_index, e.x, e.y, e.z, e.w, r.x, r.y, r.z, r.w);
+    os << "    " << (a.attributed ? a.explanation : a.note) << "\n";
   }
   if (c.defect) os << fmt::format("known reference defect listed for this scene: {} ({})\n", c.defect->id, c.defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
@@ -386,6 +402,8 @@ nlohmann::json comparison_json(const SceneComparison& c) {
     j["pixels"].push_back(f);
   }
   if (c.defect) j["known_defect"] = c.defect->id;
+  j["attributions"] = nlohmann::json::array();
+  for (const Attribution& a : c.attributions) j["attributions"].push_back(attribution_json(a));
   return j;
 }
 

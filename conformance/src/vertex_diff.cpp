@@ -2,6 +2,7 @@
 #include "fixedlight/conformance/vertex_diff.h"
 
 #include <bit>
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
@@ -57,6 +58,26 @@ bool color_within(Arithmetic mode, Driver driver, double engine, float reference
   if (driver == Driver::Softpipe) return ulp_distance(float(engine), reference) <= kColorUlpsSoftpipe.value;
   const double scale = std::max(std::fabs(engine), std::fabs(double(reference)));
   return d <= kColorRelativeLlvmpipe.value * scale + kColorAbsoluteLlvmpipe.value;
+}
+
+}  // namespace
+
+namespace {
+
+void note_worst_color(std::vector<VertexPair>& worst, const VertexPair& p) {
+  if (!(p.color_error > 0.0)) return;
+  if (worst.size() == VertexDiff::kWorstVertices && p.color_error <= worst.back().color_error) return;
+  auto same = std::find_if(worst.begin(), worst.end(), [&](const VertexPair& w) {
+    return p.stream_index >= 0 && w.stream_index == p.stream_index;
+  });
+  if (same != worst.end()) {
+    if (same->color_error >= p.color_error) return;
+    worst.erase(same);
+  }
+  worst.insert(std::upper_bound(worst.begin(), worst.end(), p,
+                                [](const VertexPair& a, const VertexPair& b) { return a.color_error > b.color_error; }),
+               p);
+  if (worst.size() > VertexDiff::kWorstVertices) worst.pop_back();
 }
 
 }  // namespace
@@ -133,6 +154,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         if (first || p.color_error > diff.worst_color.color_error ||
             (p.color_error == diff.worst_color.color_error && p.color_ulps > diff.worst_color.color_ulps))
           diff.worst_color = p;
+        note_worst_color(diff.worst_colors, p);
       }
       if (bad) {
         ++diff.out_of_tolerance;

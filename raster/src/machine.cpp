@@ -731,6 +731,8 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   }
   d.lit.resize(n);
   lighting::light_vertices<A>(derived, in, materials, d.lit);
+  if (keep_lighting_inputs_)
+    d.lighting_inputs = std::make_shared<const DrawLightingInputs<A>>(DrawLightingInputs<A>{derived, std::move(in), materials});
 
   d.clip.resize(n);
   d.stream_index.resize(n);

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "fixedlight/conformance/attribution.h"
 #include "fixedlight/conformance/known_defects.h"
 #include "fixedlight/conformance/pixel_diff.h"
 #include "fixedlight/conformance/reference.h"
@@ -28,6 +29,8 @@ struct CompareOptions {
   uint32_t deviations = 0;
   // Keep both backends' frames in the comparison, for write_comparison_report.
   bool keep_images = false;
+  // Split the worst vertices' colours into their terms and say which explains the difference.
+  bool attribute = true;
 };
 
 enum class Verdict { Pass, Fail, KnownDefect, Error };
@@ -54,6 +57,7 @@ struct SceneComparison {
   std::size_t calls_with_errors = 0;         // in the reference
   std::vector<ErrorMismatch> error_mismatches;
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
+  std::vector<Attribution> attributions;     // the float mode's worst vertices, split into terms
   Verdict verdict = Verdict::Error;
   std::string reason;                        // one line: why this verdict
   // With CompareOptions::keep_images: the frames the pixel diff compared (the engine's are those

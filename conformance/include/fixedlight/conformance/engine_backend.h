@@ -28,6 +28,7 @@ struct EngineRun {
 
 struct EngineOptions {
   bool keep_draws = false;
+  bool keep_lighting_inputs = false;  // with keep_draws: each draw's lighting inputs (attribution)
   bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test

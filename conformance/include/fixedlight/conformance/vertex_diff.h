@@ -47,6 +47,10 @@ struct VertexDiff {
   uint64_t stale_colors = 0;     // vertices whose reference colour is undefined (not compared)
   QuantityStats stats[kQuantities];
   VertexPair worst_color, worst_position, worst_depth;
+  // The vertices with the largest colour differences (at most kWorstVertices, one per stream
+  // index, largest first, none with a zero difference): what the report attributes to terms.
+  static constexpr std::size_t kWorstVertices = 5;
+  std::vector<VertexPair> worst_colors;
   uint64_t out_of_tolerance = 0; // vertices outside the tolerance policy
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }

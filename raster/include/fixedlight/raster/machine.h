@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <vector>
@@ -62,6 +63,15 @@ struct ClearRequest {
   double depth_value = 1.0;
 };
 
+// What the lighting stage of one draw read: its derived state and per-vertex inputs (kept only
+// when asked, for the report's per-term attribution).
+template <Arithmetic A>
+struct DrawLightingInputs {
+  lighting::DerivedLighting<Scalar<A>> derived;
+  std::vector<lighting::LightingInput<Scalar<A>>> vertices;
+  std::vector<lighting::MaterialPair> materials;
+};
+
 template <Arithmetic A>
 struct ProcessedDraw {
   using T = Scalar<A>;
@@ -72,6 +82,7 @@ struct ProcessedDraw {
   RasterState raster;
   lighting::LightingKey key;
   uint32_t draw_index = 0;                        // running number of the draw in the scene
+  std::shared_ptr<const DrawLightingInputs<A>> lighting_inputs;  // with Machine::set_keep_lighting_inputs
   std::size_t size() const { return clip.size(); }
 };
 
@@ -88,6 +99,8 @@ class Machine {
   uint32_t variations() const { return variations_; }
   // lighting::PeerDeviation bits: only the test suite sets them (lighting/deviation.h).
   void set_deviations(uint32_t d) { deviations_ = d; }
+  // Keep every draw's lighting inputs in ProcessedDraw::lighting_inputs (for term attribution).
+  void set_keep_lighting_inputs(bool on) { keep_lighting_inputs_ = on; }
   // Float mode: run the lighting program as llvmpipe's JIT does (see lighting::BatchTraits).
   void set_llvmpipe_program(bool on) { llvmpipe_program_ = on; }
 
@@ -214,6 +227,7 @@ class Machine {
   lighting::MaterialMask pending_material_mask_ = 0;       // set by glMaterial in Begin/End
   uint32_t variations_ = 0;
   uint32_t deviations_ = 0;
+  bool keep_lighting_inputs_ = false;
   bool llvmpipe_program_ = false;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;
