@@ -25,6 +25,10 @@ std::string_view verdict_name(Verdict v) {
   return "?";
 }
 
+std::string report_folder_name(const SceneComparison& c) {
+  return fmt::format("{}.{}", std::filesystem::path(c.scene_name).stem().string(), driver_name(c.driver));
+}
+
 ComparisonFigures figures(const SceneComparison& c) {
   ComparisonFigures f;
   const VertexDiff& d = c.float_diff;
@@ -95,7 +99,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
 
   c.float_diff = diff_vertices(Arithmetic::Float, options.driver, fl32.feedback, ref.feedback);
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, fl64.feedback, ref.feedback);
-  if (options.attribute) c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
+  if (options.attribute) {
+    c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
+    for (const auto& d : fl64.draws) {
+      const std::string key = d.key.describe();
+      auto it = std::find_if(c.lighting_keys.begin(), c.lighting_keys.end(), [&](const auto& k) { return k.first == key; });
+      if (it == c.lighting_keys.end()) c.lighting_keys.emplace_back(key, 1);
+      else ++it->second;
+      if (d.lighting_inputs && d.key.lighting) c.last_lighting_state = describe_lighting(d.lighting_inputs->derived);
+    }
+  }
   if (!ref.color_sums.empty()) {
     c.float_sums = diff_color_sums(options.driver, fl32.draws, ref.color_sums);
     c.spec_sums = diff_color_sums(options.driver, fl64.draws, ref.color_sums);
@@ -402,6 +415,9 @@ nlohmann::json comparison_json(const SceneComparison& c) {
     j["pixels"].push_back(f);
   }
   if (c.defect) j["known_defect"] = c.defect->id;
+  j["lighting_keys"] = nlohmann::json::array();
+  for (const auto& [key, draws] : c.lighting_keys) j["lighting_keys"].push_back({{"key", key}, {"draws", draws}});
+  j["last_lighting_state"] = c.last_lighting_state;
   j["attributions"] = nlohmann::json::array();
   for (const Attribution& a : c.attributions) j["attributions"].push_back(attribution_json(a));
   return j;

@@ -186,10 +186,15 @@ Rgba8Image read_png(const std::filesystem::path& file) {
   png_uint_32 w = 0, h = 0;
   int bit_depth = 0, color_type = 0, interlace = 0;
   png_get_IHDR(r.png, r.info, &w, &h, &bit_depth, &color_type, &interlace, nullptr, nullptr);
-  if (bit_depth != 8 || color_type != PNG_COLOR_TYPE_RGBA || interlace != PNG_INTERLACE_NONE)
-    throw std::runtime_error(file.string() + ": not a non-interlaced 8-bit RGBA PNG (bit depth " +
+  if (bit_depth != 8 || (color_type != PNG_COLOR_TYPE_RGBA && color_type != PNG_COLOR_TYPE_RGB) ||
+      interlace != PNG_INTERLACE_NONE)
+    throw std::runtime_error(file.string() + ": not a non-interlaced 8-bit RGB or RGBA PNG (bit depth " +
                              std::to_string(bit_depth) + ", colour type " + std::to_string(color_type) +
                              ", interlace " + std::to_string(interlace) + ")");
+  if (color_type == PNG_COLOR_TYPE_RGB) {  // opaque: alpha 255 (a browser's screenshot)
+    png_set_add_alpha(r.png, 0xff, PNG_FILLER_AFTER);
+    png_read_update_info(r.png, r.info);
+  }
   top_first.resize(static_cast<std::size_t>(w) * h * 4);
   for (png_uint_32 y = 0; y < h; ++y) rows.push_back(top_first.data() + static_cast<std::size_t>(y) * w * 4);
   png_read_image(r.png, rows.data());

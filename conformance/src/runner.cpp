@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "fixedlight/conformance/image_io.h"
+#include "markup.h"
 
 namespace fl::conformance {
 
@@ -41,14 +42,6 @@ std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path
   return out;
 }
 
-namespace {
-
-std::string report_stem(const SceneComparison& c) {
-  return fmt::format("{}.{}", std::filesystem::path(c.scene_name).stem().string(), driver_name(c.driver));
-}
-
-}  // namespace
-
 RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
                       const std::function<void(const SceneComparison&, std::size_t, std::size_t)>& progress) {
   struct Job {
@@ -70,12 +63,12 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
       o.time_limit_seconds = options.time_limit_seconds;
       o.keep_images = !options.report_dir.empty();
       SceneComparison c = compare_scene(*jobs[i].scene, o);
-      // Pictures for every comparison that did not pass, written now so that the frames of a
-      // whole run are never held at once.
+      // Every comparison's pictures, written now so that the frames of a whole run are never
+      // held at once.
       std::string report_error;
-      if (o.keep_images && c.verdict != Verdict::Pass) {
+      if (o.keep_images) {
         try {
-          write_comparison_report(options.report_dir / "scenes" / report_stem(c), c);
+          write_comparison_report(options.report_dir / "scenes" / report_folder_name(c), c);
         } catch (const std::exception& e) {
           report_error = e.what();
         }
@@ -135,11 +128,12 @@ void print_summary(std::ostream& os, const RunSummary& s) {
 void write_report(const std::filesystem::path& dir, const RunSummary& s) {
   std::filesystem::create_directories(dir);
   for (const SceneComparison& c : s.results)
-    write_file_atomically(dir / (report_stem(c) + ".json"), comparison_json(c).dump(2) + "\n");
+    write_file_atomically(dir / (report_folder_name(c) + ".json"), comparison_json(c).dump(2) + "\n");
   write_file_atomically(dir / "summary.json", summary_json(s).dump(2) + "\n");
   std::ostringstream text;
   print_summary(text, s);
   write_file_atomically(dir / "summary.txt", text.str());
+  write_file_atomically(dir / "index.html", html_report(s, dir));
 }
 
 nlohmann::json summary_json(const RunSummary& s) {
@@ -153,26 +147,6 @@ nlohmann::json summary_json(const RunSummary& s) {
   return summary;
 }
 
-namespace {
-
-std::string xml_escaped(std::string_view text) {
-  std::string out;
-  for (char ch : text) {
-    switch (ch) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default:
-        // XML 1.0 allows no control characters but tab, newline and carriage return.
-        if (static_cast<unsigned char>(ch) < 0x20 && ch != '\t' && ch != '\n' && ch != '\r') out += ' ';
-        else out += ch;
-    }
-  }
-  return out;
-}
-
-}  // namespace
 
 std::string junit_xml(const RunSummary& s) {
   struct Case {
@@ -207,16 +181,16 @@ std::string junit_xml(const RunSummary& s) {
   xml += fmt::format("  <testsuite name=\"fixedlight conform\" tests=\"{}\" failures=\"{}\" errors=\"{}\">\n",
                      cases.size(), failures, errors);
   for (const Case& k : cases) {
-    xml += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"", xml_escaped(k.classname),
-                       xml_escaped(k.name), k.seconds);
+    xml += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"", escaped_markup(k.classname),
+                       escaped_markup(k.name), k.seconds);
     if (k.failure.empty() && k.error.empty() && k.note.empty()) {
       xml += "/>\n";
       continue;
     }
     xml += ">\n";
-    if (!k.failure.empty()) xml += fmt::format("      <failure message=\"{}\"/>\n", xml_escaped(k.failure));
-    if (!k.error.empty()) xml += fmt::format("      <error message=\"{}\"/>\n", xml_escaped(k.error));
-    if (!k.note.empty()) xml += fmt::format("      <system-out>{}</system-out>\n", xml_escaped(k.note));
+    if (!k.failure.empty()) xml += fmt::format("      <failure message=\"{}\"/>\n", escaped_markup(k.failure));
+    if (!k.error.empty()) xml += fmt::format("      <error message=\"{}\"/>\n", escaped_markup(k.error));
+    if (!k.note.empty()) xml += fmt::format("      <system-out>{}</system-out>\n", escaped_markup(k.note));
     xml += "    </testcase>\n";
   }
   xml += "  </testsuite>\n</testsuites>\n";

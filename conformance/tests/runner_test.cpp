@@ -97,3 +97,30 @@ TEST_CASE("the summary table: figures per comparison, failures apart from known 
   CHECK(failures < defects);
   CHECK_THAT(text, Catch::Contains("3 comparisons: 1 pass, 1 known reference defects, 1 fail, 0 errors"));
 }
+
+TEST_CASE("the HTML report: self-contained, escaped, failures apart from known defects", "[conformance][runner][report]") {
+  fc::RunSummary s;
+  fc::SceneComparison fail;
+  fail.scene_name = "b<&>.scn";
+  fail.verdict = fc::Verdict::Fail;
+  fail.reason = "3 vertices <outside> tolerance";
+  fc::SceneComparison pass = fail;
+  pass.scene_name = "a.scn";
+  pass.verdict = fc::Verdict::Pass;
+  pass.reason = "within tolerance";
+  s.results = {pass, fail};
+  s.passed = s.failed = 1;
+  const std::string html = fc::html_report(s, std::filesystem::temp_directory_path() / "no-such-report");
+  CHECK_THAT(html, Catch::StartsWith("<!DOCTYPE html>"));
+  CHECK_THAT(html, Catch::Contains("<table id=\"summary\">"));
+  CHECK_THAT(html, Catch::Contains("b&lt;&amp;&gt;.scn"));
+  CHECK_THAT(html, Catch::Contains("3 vertices &lt;outside&gt; tolerance"));
+  CHECK_THAT(html, Catch::Contains("<section class=\"comparison\" id=\"c-b&lt;&amp;&gt;.llvmpipe\">"));
+  CHECK_THAT(html, Catch::Contains("<h2>Failures and errors</h2>\n<ul>\n<li><a href=\"#c-b&lt;&amp;&gt;.llvmpipe\">"));
+  CHECK_THAT(html, Catch::Contains("<h2>Known reference defects</h2>\n<p>None shown in this run.</p>"));
+  // Nothing from the network or outside the report folder.
+  CHECK(html.find("http://") == std::string::npos);
+  CHECK(html.find("https://") == std::string::npos);
+  CHECK(html.find("src=\"/") == std::string::npos);
+  CHECK(html.find("<link") == std::string::npos);
+}

@@ -58,6 +58,10 @@ struct SceneComparison {
   std::vector<ErrorMismatch> error_mismatches;
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
   std::vector<Attribution> attributions;     // the float mode's worst vertices, split into terms
+  // The GL lighting state the scene's draws ran with (with CompareOptions::attribute): each
+  // distinct lighting key and how many draws used it, and the full state of the last lit draw.
+  std::vector<std::pair<std::string, std::size_t>> lighting_keys;
+  std::vector<std::string> last_lighting_state;
   Verdict verdict = Verdict::Error;
   std::string reason;                        // one line: why this verdict
   // With CompareOptions::keep_images: the frames the pixel diff compared (the engine's are those
@@ -65,6 +69,9 @@ struct SceneComparison {
   std::vector<raster::Framebuffer> engine_images;
   std::vector<Frame> reference_images;
 };
+
+// The folder of one comparison's pictures inside a report: "<scene stem>.<driver>".
+std::string report_folder_name(const SceneComparison& c);
 
 // The figures of one comparison that the summary table, the JSON and the HTML report show.
 struct ComparisonFigures {

@@ -38,8 +38,9 @@ FloatImage to_float_image(const Frame& frame);
 void write_png(const std::filesystem::path& file, const Rgba8Image& image);
 void write_exr(const std::filesystem::path& file, const FloatImage& image);
 
-// Reading back (tests, tools): a non-interlaced 8-bit RGBA PNG, and an EXR's R, G, B, A (and Z
-// when present) float channels; both as images with row 0 at the bottom. Throw
+// Reading back (tests, tools): a non-interlaced 8-bit RGBA or RGB PNG (RGB read as opaque), and
+// an EXR's R, G, B, A (and Z when present) float channels; both as images with row 0 at the
+// bottom. Throw
 // std::runtime_error naming the file and what is wrong with it.
 Rgba8Image read_png(const std::filesystem::path& file);
 FloatImage read_exr(const std::filesystem::path& file);

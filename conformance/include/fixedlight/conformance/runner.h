@@ -15,8 +15,8 @@ struct RunnerOptions {
   std::vector<Driver> drivers{Driver::Llvmpipe};
   double time_limit_seconds = 120.0;
   int jobs = 1;  // comparisons run at once (each reference is its own child process)
-  // The report folder (empty: none). Comparisons that do not pass get their pictures there as
-  // they finish (scenes/<scene>.<driver>/, see write_comparison_report); write_report adds the rest.
+  // The report folder (empty: none). Every comparison gets its pictures there as it finishes
+  // (scenes/<scene>.<driver>/, see write_comparison_report); write_report adds the rest.
   std::filesystem::path report_dir;
 };
 
@@ -42,8 +42,12 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
                           progress = {});
 
 void print_summary(std::ostream& os, const RunSummary& s);
-// Writes summary.txt, summary.json and one JSON per scene and driver into the folder.
+// Writes index.html (html_report), summary.txt, summary.json and one JSON per scene and driver
+// into the folder.
 void write_report(const std::filesystem::path& dir, const RunSummary& s);
+// The report's static HTML page: no script or style from outside, pictures by relative path from
+// the report folder `dir` (those of run_scenes's comparisons, scenes/<scene>.<driver>/).
+std::string html_report(const RunSummary& s, const std::filesystem::path& dir);
 // Every figure of every comparison, as one JSON document (what summary.json holds).
 nlohmann::json summary_json(const RunSummary& s);
 // JUnit XML for CI: one test case per scene, driver and frame (pixels), and one per scene and
