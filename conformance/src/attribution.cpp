@@ -91,8 +91,8 @@ void explain(Attribution& a) {
   const double size = masked_norm(delta);
   if (used == 0) {
     a.explanation = "every colour channel of the reference is saturated (0 or 1): the terms cannot be told apart";
-  } else if (size <= 1e-6) {
-    a.explanation = "the colour channels agree to rounding";
+  } else if (size <= 1e-6 * std::max({1.0, std::abs(a.unclamped.x), std::abs(a.unclamped.y), std::abs(a.unclamped.z)})) {
+    a.explanation = "the colour channels agree to float rounding (a relative difference of 1e-6 or less)";
   } else {
     // Every term that, scaled, fits; then the likeliest: a per-vertex factor moved to a value it
     // can take, before a constant term missing or doubled, before anything else.
@@ -219,7 +219,9 @@ std::vector<Attribution> attribute_worst_vertices(const VertexDiff& float_diff,
         clamped = std::max(clamped, std::abs(clamp01(t.primary[c]) - pair.engine.color[c]));
         unclamped = std::max(unclamped, std::abs(t.primary[c] - pair.engine.color[c]));
       }
-      return std::min(clamped, unclamped);
+      double size = 1.0;  // relative for colours beyond 1 (bright lights): float keeps ~7 digits
+      for (int c = 0; c < 4; ++c) size = std::max(size, std::abs(pair.engine.color[c]));
+      return std::min(clamped, unclamped) / size;
     };
     if (in.derived.key.two_side) {
       const VertexTerms back = lighting::vertex_terms(in.derived, in.materials, in.vertices[slot], lighting::kBack);
@@ -227,7 +229,7 @@ std::vector<Attribution> attribute_worst_vertices(const VertexDiff& float_diff,
     }
     if (distance(chosen) > 1e-4) {
       a.note = fmt::format(
-          "the colour the engine reports here is not this vertex's own lit colour (off by {:.3g}): flat shading "
+          "the colour the engine reports here is not this vertex's own lit colour (off by {:.3g}, relative): flat shading "
           "gives it the provoking vertex's colour",
           distance(chosen));
       continue;
