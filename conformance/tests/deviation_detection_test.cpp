@@ -97,23 +97,23 @@ TEST_CASE("the corpus catches every peer deviation", "[conformance][deviations]"
   }
 
   std::string table = fmt::format("Peer-deviation detection over {} corpus scenes (llvmpipe):\n", files.size());
-  table += fmt::format("{:>3}  {:<30} {:>6}  {}\n", "row", "deviation", "caught", "first scene that catches it, and why");
+  table += fmt::format("{:>3}  {:<30} {:>6}  {}\n", "row", "deviation", "caught", "scenes that catch it");
+  std::string details = "\nEvery catching scene, and why it fails:\n";
   for (const fli::PeerDeviationInfo& d : fli::peer_deviations()) {
     std::vector<const fc::SceneComparison*> caught;
     for (const SceneOutcome& o : outcomes) {
       const fc::SceneComparison& c = o.with.at(d.bit);
       if (c.verdict == fc::Verdict::Fail || c.verdict == fc::Verdict::Error) caught.push_back(&c);
     }
-    std::string example = "NOT CAUGHT";
-    if (!caught.empty()) {
-      std::string why = caught.front()->reason;
-      if (why.size() > 90) why = why.substr(0, 87) + "...";
-      example = caught.front()->scene_name + ": " + why;
-    }
-    table += fmt::format("{:>3}  {:<30} {:>6}  {}\n", d.row, d.name, caught.size(), example);
+    std::string names;
+    for (std::size_t k = 0; k < caught.size() && k < 3; ++k) names += (k ? ", " : "") + caught[k]->scene_name;
+    if (caught.size() > 3) names += fmt::format(", and {} more", caught.size() - 3);
+    table += fmt::format("{:>3}  {:<30} {:>6}  {}\n", d.row, d.name, caught.size(), caught.empty() ? "NOT CAUGHT" : names);
+    details += fmt::format("{} {} ({}):\n", d.row, d.name, d.summary);
+    for (const fc::SceneComparison* c : caught) details += fmt::format("  {}: {}\n", c->scene_name, c->reason);
     INFO("deviation " << d.row << " " << d.name << " (" << d.summary << ")");
     CHECK(!caught.empty());
   }
   std::cout << table << std::flush;
-  std::ofstream("deviation-detection.txt") << table;  // beside the test binary's working folder
+  std::ofstream("deviation-detection.txt") << table << details;  // in the test's working folder
 }
