@@ -267,13 +267,16 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       if (!(varying & material_bit(p, f))) return pre;
       return {light.x * mvalue.x, light.y * mvalue.y, light.z * mvalue.z, light.w * mvalue.w};
     };
-    const Vec4f front_factors = light_one_face_float(
-        key, ops, d.variations, dev, dots, has_att, att, distance_att,
-        prod(kFront, MaterialProperty::Ambient, L.ambient, mat[kFront].ambient, L.ambient_product[kFront]),
-        prod(kFront, MaterialProperty::Diffuse, L.diffuse, mat[kFront].diffuse, L.diffuse_product[kFront]),
-        prod(kFront, MaterialProperty::Specular, L.specular, mat[kFront].specular, L.specular_product[kFront]),
-        col0, col1, separate);
-    if (alpha_sum) add_alpha(front_alpha, front_factors, L, mat[kFront]);
+    // One face's part of this light: material face f, accumulating into c0 (and c1).
+    auto light_face = [&](int f, const Vec4f& face_dots, Vec4f& c0, Vec4f& c1, float& alpha) {
+      const Vec4f factors = light_one_face_float(
+          key, ops, d.variations, dev, face_dots, has_att, att, distance_att,
+          prod(f, MaterialProperty::Ambient, L.ambient, mat[f].ambient, L.ambient_product[f]),
+          prod(f, MaterialProperty::Diffuse, L.diffuse, mat[f].diffuse, L.diffuse_product[f]),
+          prod(f, MaterialProperty::Specular, L.specular, mat[f].specular, L.specular_product[f]), c0, c1, separate);
+      if (alpha_sum) add_alpha(alpha, factors, L, mat[f]);
+    };
+    light_face(kFront, dots, col0, col1, front_alpha);
     if (two) {
       // The back face negates the dot products; dots.w becomes the back shininess.
       Vec4f bdots{-dots.x, -dots.y, -dots.w, -dots.z};
@@ -285,13 +288,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
       // computes per-vertex back products with an X-only write mask (ffvertex_prog.c
       // build_lighting, `emit_op2(p, OPCODE_MUL, tmp, 1, ...)`), a known reference defect; the
       // engine follows the spec and multiplies all components.
-      const Vec4f back_factors = light_one_face_float(
-          key, ops, d.variations, dev, bdots, has_att, att, distance_att,
-          prod(back, MaterialProperty::Ambient, L.ambient, mat[back].ambient, L.ambient_product[back]),
-          prod(back, MaterialProperty::Diffuse, L.diffuse, mat[back].diffuse, L.diffuse_product[back]),
-          prod(back, MaterialProperty::Specular, L.specular, mat[back].specular, L.specular_product[back]),
-          bfc0, bfc1, separate);
-      if (alpha_sum) add_alpha(back_alpha, back_factors, L, mat[back]);
+      light_face(back, bdots, bfc0, bfc1, back_alpha);
     }
   }
 
