@@ -368,14 +368,14 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   j["engine_seconds"] = c.engine_seconds;
   j["verdict"] = verdict_name(c.verdict);
   j["reason"] = c.reason;
-  const ComparisonFigures f = figures(c);
-  j["summary"] = {{"vertices", f.vertices},
-                  {"max_vertex_error", f.max_vertex_error},
-                  {"max_vertex_ulps", f.max_vertex_ulps},
-                  {"pixels", f.pixels},
-                  {"identical_pixels", f.identical_pixels},
-                  {"identical_share", f.identical_share()},
-                  {"max_lsb", f.max_lsb}};
+  const ComparisonFigures fig = figures(c);
+  j["summary"] = {{"vertices", fig.vertices},
+                  {"max_vertex_error", fig.max_vertex_error},
+                  {"max_vertex_ulps", fig.max_vertex_ulps},
+                  {"pixels", fig.pixels},
+                  {"identical_pixels", fig.identical_pixels},
+                  {"identical_share", fig.identical_share()},
+                  {"max_lsb", fig.max_lsb}};
   j["calls_with_errors"] = c.calls_with_errors;
   j["error_mismatches"] = nlohmann::json::array();
   for (const ErrorMismatch& m : c.error_mismatches)

@@ -57,6 +57,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
   machine_.set_variations(options.variations);
   machine_.set_deviations(options.deviations);
   machine_.set_keep_lighting_inputs(options.keep_lighting_inputs);
+  machine_.set_fast_lighting(options.fast_lighting, options.lighting_threads);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) {
     rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());

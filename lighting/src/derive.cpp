@@ -246,6 +246,8 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   d.key = make_key<A>(s, mv, batch);
   d.variations = batch.variations;
   d.deviations = batch.deviations;
+  d.fast = batch.fast;
+  d.threads = batch.threads;
   d.gallivm = batch.gallivm;
   d.gallivm_fused = batch.gallivm_fused;
   d.material = s.material;

@@ -9,6 +9,7 @@
 
 #include "fixedlight/lighting/fp_env.h"
 #include "fixedlight/lighting/terms.h"
+#include "fast_kernel.h"
 #include "mesa_ops.h"
 
 namespace fl::lighting {
@@ -410,6 +411,8 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
   return t;
 }
 
+bool uses_fast_kernel(const DerivedLighting<float>& derived) { return derived.fast && fast::covers(derived); }
+
 template <Arithmetic A>
 void light_vertices(const DerivedLighting<Scalar<A>>& derived,
                     std::span<const LightingInput<Scalar<A>>> vertices,
@@ -424,6 +427,12 @@ void light_vertices(const DerivedLighting<Scalar<A>>& derived,
       out[i].secondary[kFront] = out[i].secondary[kBack] = Vec4<T>{0, 0, 0, 1};
     }
     return;
+  }
+  if constexpr (A == Arithmetic::Float) {
+    if (uses_fast_kernel(derived)) {
+      fast::light(derived, vertices, out, derived.threads);
+      return;
+    }
   }
   // The float mode runs under the reference's flush-to-zero / denormals-are-zero setting.
   const DenormalsAreZero fp_env(A == Arithmetic::Float);

@@ -716,6 +716,8 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   traits.per_vertex_material = per_vertex_material;
   traits.variations = variations_;
   traits.deviations = deviations_;
+  traits.fast = fast_lighting_;
+  traits.threads = lighting_threads_;
   traits.gallivm = llvmpipe_program_;
   traits.gallivm_fused = cpu_has_fma();
   const auto derived = lighting::derive<A>(lighting_, mv, traits);

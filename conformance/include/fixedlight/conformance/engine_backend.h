@@ -32,6 +32,8 @@ struct EngineOptions {
   bool rasterize = true;    // render frames (pixels); feedback is produced either way
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test
+  bool fast_lighting = false;     // float mode: the fast kernel (bit-identical; for speed)
+  unsigned lighting_threads = 0;  // its threads (0: one per core)
   bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
   // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
   // (FLUSH_VERTICES), which the render pass does not have. Off for runs whose pixels are compared.

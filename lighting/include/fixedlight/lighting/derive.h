@@ -111,6 +111,8 @@ struct DerivedLighting {
   LightingKey key{};
   uint32_t variations = 0;  // Variation bits
   uint32_t deviations = 0;  // PeerDeviation bits (deviation.h; the float mode only)
+  bool fast = false;        // see BatchTraits
+  unsigned threads = 0;
   bool gallivm = false;     // see BatchTraits
   bool gallivm_fused = true;
   std::array<DerivedLight<T>, kMaxLights> lights{};  // the enabled ones, ascending, first key.enabled_lights
@@ -130,6 +132,10 @@ struct BatchTraits {
   MaterialMask per_vertex_material = 0;
   uint32_t variations = 0;  // Variation bits (off in every normal run)
   uint32_t deviations = 0;  // PeerDeviation bits (only the test suite sets them)
+  // Float mode: the fast kernel (SIMD, specialised on the key, threads over large batches) where
+  // it covers the state; bit-identical to the generic path, which stays the oracle.
+  bool fast = false;
+  unsigned threads = 0;     // the fast kernel's thread count (0: one per core)
   // The float mode's program as llvmpipe's gallivm JIT runs it (z-first dot products,
   // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
   bool gallivm = false;

@@ -37,6 +37,10 @@ void light_vertices(const DerivedLighting<Scalar<A>>& derived,
                     std::span<const MaterialPair> per_vertex_materials,
                     std::span<LitColor<Scalar<A>>> out);
 
+// Whether light_vertices runs the fast kernel for this derived state (BatchTraits::fast on, and
+// the kernel covers the state on this CPU).
+bool uses_fast_kernel(const DerivedLighting<float>& derived);
+
 // GL 2.1 2.14.8: colours are clamped to [0, 1] after lighting.
 template <class T>
 Vec4<T> clamp_color(const Vec4<T>& c) {

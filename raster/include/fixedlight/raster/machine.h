@@ -101,6 +101,11 @@ class Machine {
   void set_deviations(uint32_t d) { deviations_ = d; }
   // Keep every draw's lighting inputs in ProcessedDraw::lighting_inputs (for term attribution).
   void set_keep_lighting_inputs(bool on) { keep_lighting_inputs_ = on; }
+  // Float mode: light with the fast kernel where it covers the state (bit-identical results).
+  void set_fast_lighting(bool on, unsigned threads = 0) {
+    fast_lighting_ = on;
+    lighting_threads_ = threads;
+  }
   // Float mode: run the lighting program as llvmpipe's JIT does (see lighting::BatchTraits).
   void set_llvmpipe_program(bool on) { llvmpipe_program_ = on; }
 
@@ -228,6 +233,8 @@ class Machine {
   uint32_t variations_ = 0;
   uint32_t deviations_ = 0;
   bool keep_lighting_inputs_ = false;
+  bool fast_lighting_ = false;
+  unsigned lighting_threads_ = 0;
   bool llvmpipe_program_ = false;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;

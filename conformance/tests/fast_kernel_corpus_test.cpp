@@ -1,0 +1,62 @@
+// The fast kernel on the whole corpus, without OSMesa: every scene's feedback and every frame's
+// pixels bit-identical to the generic float path, in both program flavours.
+#include <catch2/catch.hpp>
+
+#include <cstring>
+
+#include "fixedlight/conformance/engine_backend.h"
+#include "fixedlight/conformance/runner.h"
+#include "fixedlight/scenes/parser.h"
+
+namespace fc = fl::conformance;
+using fl::Arithmetic;
+
+namespace {
+
+bool same_vertex(const fl::raster::FeedbackVertex<float>& a, const fl::raster::FeedbackVertex<float>& b) {
+  return std::memcmp(&a.window, &b.window, sizeof a.window) == 0 && std::memcmp(&a.color, &b.color, sizeof a.color) == 0 &&
+         std::memcmp(&a.secondary, &b.secondary, sizeof a.secondary) == 0 && a.source == b.source;
+}
+
+}  // namespace
+
+TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[conformance][fast]") {
+  std::size_t scenes = 0, covered_draws = 0, draws = 0;
+  for (const auto& file : fc::collect_scenes({FL_CORPUS_DIR})) {
+    const auto scene = fl::scenes::load_scene(file);
+    for (bool llvmpipe : {false, true}) {
+      INFO(file.filename().string() << (llvmpipe ? " (llvmpipe program)" : " (tgsi program)"));
+      fc::EngineOptions generic;
+      generic.llvmpipe_program = llvmpipe;
+      generic.keep_draws = generic.keep_lighting_inputs = true;
+      fc::EngineOptions fast = generic;
+      fast.fast_lighting = true;
+      const auto a = fc::run_engine<Arithmetic::Float>(scene, generic);
+      const auto b = fc::run_engine<Arithmetic::Float>(scene, fast);
+      REQUIRE(a.feedback.size() == b.feedback.size());
+      for (std::size_t i = 0; i < a.feedback.size(); ++i) {
+        REQUIRE(a.feedback[i].count == b.feedback[i].count);
+        for (int k = 0; k < a.feedback[i].count; ++k) REQUIRE(same_vertex(a.feedback[i].v[k], b.feedback[i].v[k]));
+      }
+      REQUIRE(a.frames.size() == b.frames.size());
+      for (std::size_t f = 0; f < a.frames.size(); ++f) {
+        CHECK(a.frames[f].rgba8 == b.frames[f].rgba8);
+        CHECK(a.frames[f].depth == b.frames[f].depth);
+      }
+      for (const auto& d : b.draws) {
+        ++draws;
+        if (d.lighting_inputs) {
+          auto derived = d.lighting_inputs->derived;
+          covered_draws += fl::lighting::uses_fast_kernel(derived);
+        }
+      }
+    }
+    ++scenes;
+  }
+  CHECK(scenes >= 40);
+  // The kernel must actually run on most of the corpus (it leaves colour material, per-vertex
+  // materials and lighting off to the generic path).
+  INFO(covered_draws << " of " << draws << " draws ran the fast kernel");
+  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) CHECK(covered_draws * 2 > draws);
+  WARN(covered_draws << " of " << draws << " draws ran the fast kernel");
+}
