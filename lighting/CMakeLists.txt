@@ -8,3 +8,10 @@ file(GLOB lighting_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_t
 if(lighting_tests)
   fl_add_tests(lighting_tests fl_lighting ${lighting_tests})
 endif()
+
+# Kernel micro-benchmarks (Google Benchmark, Debian's libbenchmark-dev): build/bin/fl_kernel_bench.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(fl_kernel_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/kernel_bench.cpp)
+  target_link_libraries(fl_kernel_bench PRIVATE fl_lighting benchmark::benchmark)
+endif()

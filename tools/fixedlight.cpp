@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include <malloc.h>
 #include <unistd.h>
 
+#include "fixedlight/conformance/bench.h"
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/engine_backend.h"
 #include "fixedlight/conformance/image_io.h"
@@ -211,9 +213,67 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   return s.ok() ? kExitOk : kExitFail;
 }
 
+struct BenchArgs {
+  std::vector<std::string> scenes;
+  int repeats = 5;
+  std::string json, plot, work = "bench-scenes";
+  std::vector<std::string> modes;
+  bool no_errors = false;
+};
+
+int run_bench(const BenchArgs& a) {
+  fc::BenchOptions o;
+  o.repeats = a.repeats;
+  o.errors = !a.no_errors;
+  if (!a.modes.empty()) {
+    o.modes.clear();
+    for (const std::string& m : a.modes)
+      for (int k = 0; k < 5; ++k)
+        if (fc::bench_mode_name(fc::BenchMode(k)) == m) o.modes.push_back(fc::BenchMode(k));
+  }
+  std::vector<std::filesystem::path> scenes;
+  try {
+    if (a.scenes.empty()) {
+      std::cout << "writing the built-in benchmark scenes into " << a.work << "/\n" << std::flush;
+      scenes = fc::write_builtin_bench_scenes(a.work, "scenes/corpus");
+    } else {
+      scenes = fc::collect_scenes(a.scenes);
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight bench: " << e.what() << "\n";
+    return kExitBadInput;
+  }
+  std::vector<fc::SceneBench> results;
+  for (const auto& s : scenes) {
+    try {
+      results.push_back(fc::bench_scene(s, o, [](const std::string& line) {
+        std::cerr << "bench: " << line << "\n";
+      }));
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight bench: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    fc::print_bench(std::cout, {results.back()});
+    std::cout << std::flush;
+  }
+  try {
+    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::bench_json(results).dump(2) + "\n");
+    if (!a.plot.empty()) fc::write_file_atomically(a.plot, fc::bench_svg(results));
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight bench: " << e.what() << "\n";
+    return kExitFail;
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Draw-sized buffers (a million vertices are hundreds of megabytes over the pipeline's stages)
+  // come from the heap and stay there between frames, instead of fresh zeroed pages from mmap
+  // for every draw: the kernel's page faults were a third of a large frame's time.
+  mallopt(M_MMAP_MAX, 0);
+  mallopt(M_TRIM_THRESHOLD, 1 << 30);
   CLI::App app{"fixedlight: OpenGL 1.x fixed-function lighting and rasterization, checked against Mesa's OSMesa"};
   app.require_subcommand(1);
 
@@ -263,6 +323,18 @@ int main(int argc, char** argv) {
   conform->add_option("--shard", conform_out.shard,
                       "Run only shard K of N (K/N): every N-th scene from the K-th, a deterministic split for CI");
 
+  BenchArgs bench_args;
+  CLI::App* bench = app.add_subcommand("bench", "Time every mode against its error, side by side with OSMesa");
+  bench->add_option("scenes", bench_args.scenes, "Scene files or folders (default: the built-in benchmark scenes)");
+  bench->add_option("--repeat", bench_args.repeats, "Runs per mode (default 5): median, min and max per frame")
+      ->check(CLI::Range(1, 1000));
+  bench->add_option("--json", bench_args.json, "Write every figure as JSON to this file");
+  bench->add_option("--plot", bench_args.plot, "Write an SVG plot of time against error to this file");
+  bench->add_option("--modes", bench_args.modes, "Modes to run (default all)")
+      ->check(CLI::IsMember({"spec", "float", "fast", "osmesa-llvmpipe", "osmesa-softpipe"}));
+  bench->add_option("--scenes-dir", bench_args.work, "Where to write the built-in scenes (default bench-scenes)");
+  bench->add_flag("--no-errors", bench_args.no_errors, "Time only: skip the error measurement runs");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -273,5 +345,6 @@ int main(int argc, char** argv) {
   if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations);
   conform_out.report = report;
   if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
+  if (bench->parsed()) return run_bench(bench_args);
   return kExitBadInput;
 }

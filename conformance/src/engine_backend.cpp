@@ -74,9 +74,10 @@ void EngineBackend<A>::flush_pending() {
 
 template <Arithmetic A>
 void EngineBackend<A>::end_frame(int) {
-  if (!rasterizer_) return;
-  flush_pending();
-  frames_.push_back(rasterizer_->framebuffer());
+  if (rasterizer_) flush_pending();
+  frame_seconds_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_start_).count());
+  if (rasterizer_ && options_.keep_frames) frames_.push_back(rasterizer_->framebuffer());
+  frame_start_ = std::chrono::steady_clock::now();  // copying the frame is not the frame's time
 }
 
 template <Arithmetic A>
@@ -282,7 +283,8 @@ void EngineBackend<A>::vbo_after(const Call& c, const StateBefore& before, GLErr
 template <Arithmetic A>
 void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path) {
   if (!d) return;
-  feedback_.draw(*d);
+  lit_vertices_ += d->size();
+  if (options_.feedback) feedback_.draw(*d);
   if (rasterizer_) {
     if (path == raster::DrawPath::Immediate) {
       raster::ProcessedDraw<A> prim = *d;
@@ -484,7 +486,11 @@ template <Arithmetic A>
 EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options) {
   EngineBackend<A> backend(scene, options);
   EngineRun<A> run;
-  run.log = replay(scene, backend);
+  ReplayOptions ro;
+  ro.errors = options.errors;
+  run.log = replay(scene, backend, ro);
+  run.frame_seconds = std::move(backend.frame_seconds());
+  run.lit_vertices = backend.lit_vertices();
   run.feedback = backend.feedback().take();
   run.draws = std::move(backend.draws());
   run.frames = std::move(backend.frames());

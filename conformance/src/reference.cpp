@@ -134,6 +134,10 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   std::vector<std::string> args = {exe, scene_file.string()};
   if (!options.feedback) args.push_back("--no-feedback");
   if (!options.frames) args.push_back("--no-frames");
+  if (options.bench_repeats > 0) {
+    args.push_back("--bench");
+    args.push_back(std::to_string(options.bench_repeats));
+  }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -216,6 +220,7 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
     const std::vector<float> sums = r.vec<float>();
     for (std::size_t k = 0; k + 3 < sums.size(); k += 4)
       run.color_sums.push_back({sums[k], sums[k + 1], sums[k + 2], sums[k + 3]});
+    run.frame_seconds = r.vec<double>();
   } catch (const std::exception& e) {
     run.status = ReferenceRun::Status::Failed;
     run.message = std::string("reading the reference result: ") + e.what() +

@@ -3,7 +3,10 @@
 #include <GL/osmesa.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <cstring>
 #include <exception>
@@ -149,8 +152,21 @@ class OsmesaBackend : public Backend {
     }
   }
 
+  // Benchmarks: the wall time of every frame, from the previous frame's end to its glFinish.
+  void time_frames(std::vector<double>* seconds) {
+    frame_seconds_ = seconds;
+    frame_start_ = std::chrono::steady_clock::now();
+  }
+
   void end_frame(int) override {
-    if (!frames_) return;
+    if (frame_seconds_) {
+      glFinish();
+      frame_seconds_->push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_start_).count());
+    }
+    if (!frames_) {
+      frame_start_ = std::chrono::steady_clock::now();
+      return;
+    }
     glFinish();
     Frame fr;
     fr.width = width_;
@@ -166,10 +182,13 @@ class OsmesaBackend : public Backend {
       }
     }
     frames_->push_back(std::move(fr));
+    frame_start_ = std::chrono::steady_clock::now();  // copying the frame is not the frame's time
   }
 
  private:
   std::vector<Frame>* frames_;
+  std::vector<double>* frame_seconds_ = nullptr;
+  std::chrono::steady_clock::time_point frame_start_{};
   int width_, height_;
   const GLubyte* buffer_;
   OSMesaContext ctx_;
@@ -377,9 +396,11 @@ void put_header(wire::Writer& w, ReferenceRun::Status st, const std::string& mes
 int reference_child_main(int argc, char** argv) {
   std::string path;
   bool want_feedback = true, want_frames = true;
+  int bench_repeats = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--no-feedback") want_feedback = false;
+    if (a == "--bench" && i + 1 < argc) bench_repeats = std::max(0, std::atoi(argv[++i]));
+    else if (a == "--no-feedback") want_feedback = false;
     else if (a == "--no-frames") want_frames = false;
     else path = a;
   }
@@ -396,8 +417,11 @@ int reference_child_main(int argc, char** argv) {
   std::vector<uint32_t> errors;
   std::vector<Frame> frames;
   std::vector<float> feedback;
+  std::vector<double> frame_seconds;
 
-  {
+  // Benchmark: the render pass `bench_repeats` times, each in a fresh context, no glGetError
+  // between calls, every frame timed to its glFinish; the first repeat's frames are kept.
+  for (int rep = 0; rep < bench_repeats; ++rep) {
     Context c(scene);
     if (!c.ok) {
       put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
@@ -405,6 +429,26 @@ int reference_child_main(int argc, char** argv) {
     }
     renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    OsmesaBackend b(rep == 0 && want_frames ? &frames : nullptr, scene.window_width, scene.window_height,
+                    c.buffer.data(), c.ctx, scene.has_depth_buffer());
+    b.time_frames(&frame_seconds);
+    ReplayOptions o;
+    o.markers = false;
+    o.errors = false;
+    replay(scene, b, o);
+  }
+  if (bench_repeats > 0) want_frames = want_feedback = false;
+
+  {
+    Context c(scene);
+    if (!c.ok) {
+      put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
+      return write_result(w);
+    }
+    if (renderer.empty()) {
+      renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
+      version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
+    }
     if (want_frames) {
       OsmesaBackend b(&frames, scene.window_width, scene.window_height, c.buffer.data(), c.ctx,
                       scene.has_depth_buffer());
@@ -479,6 +523,7 @@ int reference_child_main(int argc, char** argv) {
     w.vec(f.depth);
   }
   w.vec(color_sums);
+  w.vec(frame_seconds);
   return write_result(w);
 }
 

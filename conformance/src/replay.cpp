@@ -153,7 +153,7 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
       else if (c.fn == Fn::End)
         inside_begin = false;
     }
-    log.errors.push_back(backend.take_error(inside_begin));
+    if (options.errors) log.errors.push_back(backend.take_error(inside_begin));
     end_frames_at(i + 1);
   }
   return log;

@@ -331,8 +331,12 @@ void light(const DerivedLighting<float>& d, std::span<const LightingInput<float>
   const std::size_t n = in.size();
   // Threads only pay for large batches; each takes a contiguous run of whole 8-vertex batches.
   constexpr std::size_t kMinPerThread = 16384;
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(threads, n / kMinPerThread));
+  const std::size_t most = n / kMinPerThread;
+  if (threads == 0 && most > 1) {
+    static const unsigned cores = std::max(1u, std::thread::hardware_concurrency());  // a system call: once
+    threads = cores;
+  }
+  const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(threads, most));
   if (parts == 1) {
     light_range(fn, d, in.data(), n, out.data());
     return;

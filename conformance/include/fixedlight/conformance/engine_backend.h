@@ -2,6 +2,7 @@
 // feedback emitter (and, with a rasterizer, to the framebuffer).
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <vector>
 
@@ -24,12 +25,17 @@ struct EngineRun {
   // Immediate-mode primitives the reference split into two draws where the engine did not
   // (VboModel::unmodelled_splits); pixels of such a scene may differ for that reason.
   uint32_t unmodelled_vbo_splits = 0;
+  std::vector<double> frame_seconds;  // wall time of each frame, from the previous frame's end
+  uint64_t lit_vertices = 0;          // vertices the lighting stage processed, over all draws
 };
 
 struct EngineOptions {
   bool keep_draws = false;
   bool keep_lighting_inputs = false;  // with keep_draws: each draw's lighting inputs (attribution)
-  bool rasterize = true;    // render frames (pixels); feedback is produced either way
+  bool rasterize = true;    // render frames (pixels)
+  bool feedback = true;     // produce the feedback stream (the vertex diff); benchmarks turn it off
+  bool keep_frames = true;  // keep a copy of each finished frame (benchmarks keep none)
+  bool errors = true;       // log the GL error after every call
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test
   bool fast_lighting = false;     // float mode: the fast kernel (bit-identical; for speed)
@@ -61,6 +67,8 @@ class EngineBackend : public Backend {
   raster::FeedbackEmitter<A>& feedback() { return feedback_; }
   std::vector<raster::ProcessedDraw<A>>& draws() { return draws_; }
   std::vector<raster::Framebuffer>& frames() { return frames_; }
+  std::vector<double>& frame_seconds() { return frame_seconds_; }
+  uint64_t lit_vertices() const { return lit_vertices_; }
   const VboModel& vbo() const { return vbo_; }
 
  private:
@@ -90,6 +98,9 @@ class EngineBackend : public Backend {
   std::optional<raster::ProcessedDraw<A>> pending_;
   std::vector<raster::ProcessedDraw<A>> draws_;
   std::vector<raster::Framebuffer> frames_;
+  std::vector<double> frame_seconds_;
+  uint64_t lit_vertices_ = 0;
+  std::chrono::steady_clock::time_point frame_start_ = std::chrono::steady_clock::now();
   GLError error_ = GLError::NoError;
 };
 

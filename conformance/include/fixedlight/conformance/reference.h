@@ -25,6 +25,9 @@ struct ReferenceOptions {
   double time_limit_seconds = 120.0;
   bool feedback = true;   // run the feedback pass (vertex diff)
   bool frames = true;     // run the render pass (pixels and errors)
+  // Benchmark instead: the render pass this many times (fresh context each, no glGetError
+  // between calls), every frame timed; frames of the first repeat kept when `frames`.
+  int bench_repeats = 0;
 };
 
 struct ReferenceRun {
@@ -40,6 +43,7 @@ struct ReferenceRun {
   // the reference drew nothing for the vertex.
   std::vector<Vec4f> color_sums;
   double seconds = 0.0;          // wall time of the child
+  std::vector<double> frame_seconds;  // with bench_repeats: every frame of every repeat, in order
 };
 
 // Runs the scene file through OSMesa in a child process (the fl-reference executable).

@@ -40,6 +40,7 @@ struct ReplayLog {
 
 struct ReplayOptions {
   bool markers = true;          // issue pass_through before each draw
+  bool errors = true;           // ask the backend for its GL error after every call (benchmarks: no)
 };
 
 // Replays the whole scene into the backend.
