@@ -76,6 +76,8 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   if (backend == "engine") {
     fc::EngineOptions eo;
     eo.llvmpipe_program = llvmpipe_program;
+    eo.fast_lighting = true;  // bit-identical to the generic path (tests prove it), and faster
+    eo.feedback = false;      // a picture needs no feedback stream
     const fc::EngineRun<fl::Arithmetic::Float> run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
     if (k >= static_cast<int>(run.frames.size())) {
       std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", scene_path, run.frames.size());

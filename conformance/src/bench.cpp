@@ -364,8 +364,10 @@ void print_bench(std::ostream& os, const std::vector<SceneBench>& results) {
         continue;
       }
       const std::string ratio = baseline && r.median > 0 ? fmt::format("{:.2f}x", baseline->median / r.median) : "-";
-      const std::string vmax = r.vertex_error_measured ? fmt::format("{:.2e}", r.vertex_max_abs) : "-";
-      const std::string vmean = r.vertex_error_measured ? fmt::format("{:.2e}", r.vertex_mean_abs) : "-";
+      // (Nothing to compare when every primitive was culled: no feedback vertices.)
+      const bool vertices = r.vertex_error_measured && (r.mode == BenchMode::Spec || r.vertices_compared > 0);
+      const std::string vmax = vertices ? fmt::format("{:.2e}", r.vertex_max_abs) : "-";
+      const std::string vmean = vertices ? fmt::format("{:.2e}", r.vertex_mean_abs) : "-";
       const std::string pmax = r.pixel_error_measured ? fmt::format("{}", r.pixel_max_lsb) : "-";
       const std::string pmean = r.pixel_error_measured ? fmt::format("{:.4f}", r.pixel_mean_lsb) : "-";
       os << fmt::format("  {:<16} {:>10.2f} {:>10.2f} {:>10.2f} {:>8} {:>11.2f} {:>11.2f} {:>10} {:>10} {:>8} {:>8}\n",
@@ -458,6 +460,7 @@ std::string bench_svg(const std::vector<SceneBench>& results) {
   for (std::size_t si = 0; si < results.size(); ++si)
     for (const ModeResult& r : results[si].modes) {
       if (!r.ok || r.median <= 0 || !r.vertex_error_measured) continue;
+      if (r.mode != BenchMode::Spec && r.vertices_compared == 0) continue;  // nothing drawn (culled)
       s += marker(int(si), X(r.median), Y(r.vertex_max_abs), kColours[int(r.mode)]) +
            fmt::format("<text x=\"{:.1f}\" y=\"{:.1f}\" font-size=\"10\">{}</text>\n", X(r.median) + 7,
                        Y(r.vertex_max_abs) - 5, si + 1);

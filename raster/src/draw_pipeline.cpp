@@ -1,5 +1,6 @@
 // Window coordinates, decomposition and clipping, as the draw module of Mesa's gallium does them.
 #include "fixedlight/raster/draw_pipeline.h"
+#include "fixedlight/raster/parallel.h"
 
 #include <GL/gl.h>
 
@@ -132,19 +133,20 @@ std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int 
                                                  bool clamp_colors, bool fused_viewport) {
   using T = Scalar<A>;
   const auto vp = viewport_transform<A>(d.raster, framebuffer_height);
-  const DenormalsAreZero fp_env(A == Arithmetic::Float);
   std::vector<PostVertex<T>> out(d.size());
-  for (std::size_t i = 0; i < d.size(); ++i) {
-    PostVertex<T>& v = out[i];
-    v.clip = d.clip[i];
-    v.clipmask = clip_mask(v.clip);
-    if (v.clipmask == 0) v.window = window_from_clip(v.clip, vp, fused_viewport);
-    for (int f = 0; f < 2; ++f) {
-      v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
-      v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
+  parallel_for(d.size(), kVerticesPerThread, A == Arithmetic::Float, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      PostVertex<T>& v = out[i];
+      v.clip = d.clip[i];
+      v.clipmask = clip_mask(v.clip);
+      if (v.clipmask == 0) v.window = window_from_clip(v.clip, vp, fused_viewport);
+      for (int f = 0; f < 2; ++f) {
+        v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
+        v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
+      }
+      v.source = static_cast<int64_t>(d.stream_index[i]);
     }
-    v.source = static_cast<int64_t>(d.stream_index[i]);
-  }
+  });
   return out;
 }
 

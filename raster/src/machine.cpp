@@ -1,6 +1,7 @@
 // The GL machine: state changes with GL's validation, Begin/End and client arrays, and vertex
 // processing (lighting and clip coordinates) for every draw.
 #include "fixedlight/raster/machine.h"
+#include "fixedlight/raster/parallel.h"
 
 #include <GL/gl.h>
 
@@ -725,12 +726,14 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
 
   const std::size_t n = verts.size();
   std::vector<lighting::LightingInput<T>> in(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    in[i].position = verts[i].position;
-    in[i].normal = verts[i].normal;
-    in[i].color = verts[i].color;
-    in[i].material = verts[i].material;
-  }
+  parallel_for(n, kVerticesPerThread, false, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t i = begin; i < end; ++i) {
+      in[i].position = verts[i].position;
+      in[i].normal = verts[i].normal;
+      in[i].color = verts[i].color;
+      in[i].material = verts[i].material;
+    }
+  });
   d.lit.resize(n);
   lighting::light_vertices<A>(derived, in, materials, d.lit);
   if (keep_lighting_inputs_)
@@ -742,10 +745,14 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
     // The program's hpos: DP4 with the rows of the MVP matrix Mesa builds at validation
     // (_math_matrix_mul_matrix(projection, modelview), matmul34 when both are affine).
     const MesaMatrix mvp = MesaMatrix::product(projection_.top(), modelview_.top());
-    for (std::size_t i = 0; i < n; ++i) d.clip[i] = transform_point(mvp.m(), verts[i].position);
+    parallel_for(n, kVerticesPerThread, false, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i) d.clip[i] = transform_point(mvp.m(), verts[i].position);
+    });
   } else {
-    for (std::size_t i = 0; i < n; ++i)
-      d.clip[i] = transform_point(projection_.top().m(), transform_point(mv.eye_from_object, verts[i].position));
+    parallel_for(n, kVerticesPerThread, false, [&](std::size_t begin, std::size_t end) {
+      for (std::size_t i = begin; i < end; ++i)
+        d.clip[i] = transform_point(projection_.top().m(), transform_point(mv.eye_from_object, verts[i].position));
+    });
   }
   for (std::size_t i = 0; i < n; ++i) d.stream_index[i] = verts[i].stream_index;
   *out = std::move(d);
