@@ -135,7 +135,7 @@ void Rasterizer<A>::clear(const ClearRequest& req, const RasterState& state) {
 }
 
 template <Arithmetic A>
-void Rasterizer<A>::fragment(const RasterState& r, int x, int y, T z, const Vec4<T>& primary,
+__attribute__((always_inline)) inline void Rasterizer<A>::fragment(const RasterState& r, int x, int y, T z, const Vec4<T>& primary,
                              const Vec4<T>& secondary) {
   const std::size_t i = fb_.index(x, y);
   if (r.depth_test && fb_.has_depth) {
@@ -163,6 +163,32 @@ template <Arithmetic A>
 template <class EdgeFunctions, class FragmentShading>
 void Rasterizer<A>::shade(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0,
                           int x1, int y0, int y1) {
+#if defined(__x86_64__)
+  if (cpu_has_fma()) {
+    shade_fma(r, edges, s, x0, x1, y0, y1);
+    return;
+  }
+#endif
+  shade_rows(r, edges, s, x0, x1, y0, y1);
+}
+
+#if defined(__x86_64__)
+// The same operations (-ffp-contract=off still keeps a * b + c unfused where fma_ is off); only
+// std::fma becomes an instruction. Runs only on a CPU with FMA (shade checks).
+template <Arithmetic A>
+template <class EdgeFunctions, class FragmentShading>
+__attribute__((target("fma"))) void Rasterizer<A>::shade_fma(const RasterState& r, const EdgeFunctions& edges,
+                                                             const FragmentShading& s, int x0, int x1, int y0,
+                                                             int y1) {
+  shade_rows(r, edges, s, x0, x1, y0, y1);
+}
+#endif
+
+template <Arithmetic A>
+template <class EdgeFunctions, class FragmentShading>
+__attribute__((always_inline)) inline void Rasterizer<A>::shade_rows(const RasterState& r, const EdgeFunctions& edges,
+                                                                     const FragmentShading& s, int x0, int x1,
+                                                                     int y0, int y1) {
   for (int y = y0; y <= y1; ++y) {
     for (int x = x0; x <= x1; ++x) {
       if (!edges.inside(x, y)) continue;

@@ -57,6 +57,14 @@ class Rasterizer {
   template <class EdgeFunctions, class FragmentShading>
   void shade(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0, int x1, int y0,
              int y1);
+  // The pixel loop itself, inlined into shade() and into shade_fma(), its copy compiled for
+  // CPUs with FMA (so that the planes' fused multiply-adds are instructions, not libm calls).
+  template <class EdgeFunctions, class FragmentShading>
+  void shade_rows(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0, int x1,
+                  int y0, int y1);
+  template <class EdgeFunctions, class FragmentShading>
+  void shade_fma(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0, int x1,
+                 int y0, int y1);
 
   Framebuffer fb_;
   bool fma_;
