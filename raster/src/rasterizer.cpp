@@ -2,6 +2,7 @@
 // for an OSMesa RGBA buffer. raster_constants.h states the rules; the comments at each step name
 // the Mesa function it follows.
 #include "fixedlight/raster/rasterizer.h"
+#include "fixedlight/raster/parallel.h"
 
 #include <GL/gl.h>
 
@@ -163,13 +164,20 @@ template <Arithmetic A>
 template <class EdgeFunctions, class FragmentShading>
 void Rasterizer<A>::shade(const RasterState& r, const EdgeFunctions& edges, const FragmentShading& s, int x0,
                           int x1, int y0, int y1) {
+  if (x1 < x0 || y1 < y0) return;
+  // Rows of one primitive touch distinct pixels: large ones are split into bands of rows over
+  // threads, with the same result (each pixel sees the same operations in the same order).
+  const std::size_t width = std::size_t(x1 - x0 + 1), rows = std::size_t(y1 - y0 + 1);
+  parallel_for(rows, std::max<std::size_t>(1, kPixelsPerThread / width), false, [&](std::size_t a, std::size_t b) {
+    const int ya = y0 + int(a), yb = y0 + int(b) - 1;
 #if defined(__x86_64__)
-  if (cpu_has_fma()) {
-    shade_fma(r, edges, s, x0, x1, y0, y1);
-    return;
-  }
+    if (cpu_has_fma()) {
+      shade_fma(r, edges, s, x0, x1, ya, yb);
+      return;
+    }
 #endif
-  shade_rows(r, edges, s, x0, x1, y0, y1);
+    shade_rows(r, edges, s, x0, x1, ya, yb);
+  });
 }
 
 #if defined(__x86_64__)

@@ -15,7 +15,11 @@ namespace fl::raster {
 // Below twice this many vertices a stage stays on one thread (starting threads costs more).
 constexpr std::size_t kVerticesPerThread = 32768;
 
+// Below twice this many pixels a triangle's rows stay on one thread.
+constexpr std::size_t kPixelsPerThread = 65536;
+
 // Calls fn(begin, end) over [0, n): on the calling thread alone below 2 * min_per_thread.
+// `denormals_are_zero`: the parts run with flush-to-zero on; otherwise with the caller's setting.
 template <class F>
 void parallel_for(std::size_t n, std::size_t min_per_thread, bool denormals_are_zero, F&& fn) {
   const std::size_t most = min_per_thread ? n / min_per_thread : 1;
@@ -32,9 +36,21 @@ void parallel_for(std::size_t n, std::size_t min_per_thread, bool denormals_are_
     return;
   }
   const std::size_t per = (n + parts - 1) / parts;
+#ifdef FL_HAVE_MXCSR
+  const unsigned caller_csr = _mm_getcsr();
+#endif
   auto run = [&](std::size_t begin, std::size_t end) {
-    const DenormalsAreZero env(denormals_are_zero);
-    fn(begin, end);
+#ifdef FL_HAVE_MXCSR
+    const unsigned saved = _mm_getcsr();
+    _mm_setcsr(caller_csr);
+#endif
+    {
+      const DenormalsAreZero env(denormals_are_zero);
+      fn(begin, end);
+    }
+#ifdef FL_HAVE_MXCSR
+    _mm_setcsr(saved);
+#endif
   };
   std::vector<std::thread> pool;
   for (std::size_t p = 1; p < parts; ++p) {
