@@ -63,6 +63,9 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
     rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
     rasterizer_->set_variations(options.variations);
   }
+  // Frame times start here: allocating the framebuffer is set-up, as creating the reference's
+  // context is (the reference child times from its context's creation onwards, too).
+  frame_start_ = std::chrono::steady_clock::now();
 }
 
 template <Arithmetic A>
