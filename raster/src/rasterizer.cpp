@@ -6,6 +6,10 @@
 
 #include <GL/gl.h>
 
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -181,13 +185,93 @@ void Rasterizer<A>::shade(const RasterState& r, const EdgeFunctions& edges, cons
 }
 
 #if defined(__x86_64__)
+namespace {
+
+bool cpu_has_avx2() {
+  static const bool has = __builtin_cpu_supports("avx2");
+  return has;
+}
+
+// Plane::at over eight pixels: muladd(dady, y, muladd(dadx, x, a0)), fused or not.
+__attribute__((target("avx2,fma"))) inline __m256 plane_at_avx2(const Plane<float>& p, __m256 fx, __m256 fy,
+                                                                 bool fused) {
+  const __m256 inner = fused ? _mm256_fmadd_ps(_mm256_set1_ps(p.dadx), fx, _mm256_set1_ps(p.a0))
+                             : _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(p.dadx), fx), _mm256_set1_ps(p.a0));
+  return fused ? _mm256_fmadd_ps(_mm256_set1_ps(p.dady), fy, inner)
+               : _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(p.dady), fy), inner);
+}
+
+// The float mode's pixel loop eight pixels at a time: the edge functions in 64-bit lanes, the
+// planes with the same (fused or unfused) multiply-adds and the same division, lane by lane equal
+// to Plane::at; then each covered pixel's fragment in order, as the scalar loop does it.
+template <int N, class Fragment>
+__attribute__((target("avx2,fma"))) void shade_rows_avx2(const Edges<N>& edges, const Shading<float>& s, bool fused,
+                                                         int x0, int x1, int y0, int y1, Fragment&& fragment) {
+  const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
+  alignas(32) float z[8], c[2][4][8];
+  for (int y = y0; y <= y1; ++y) {
+    // e_i(x) = e0 + 256 (dcdy y - dcdx x): lanes x..x+3 and x+4..x+7, stepped by -256 dcdx * 8.
+    __m256i lo[N], hi[N], step[N];
+    for (int i = 0; i < N; ++i) {
+      const int64_t base = edges.e0[i] + int64_t(kSubpixelOne) * (edges.dcdy[i] * y - edges.dcdx[i] * x0);
+      const int64_t d = int64_t(kSubpixelOne) * edges.dcdx[i];
+      lo[i] = _mm256_setr_epi64x(base, base - d, base - 2 * d, base - 3 * d);
+      hi[i] = _mm256_setr_epi64x(base - 4 * d, base - 5 * d, base - 6 * d, base - 7 * d);
+      step[i] = _mm256_set1_epi64x(8 * d);
+    }
+    const __m256 fy = _mm256_set1_ps(float(y));
+    for (int x = x0; x <= x1; x += 8) {
+      __m256i in_lo = _mm256_set1_epi64x(-1), in_hi = in_lo;
+      for (int i = 0; i < N; ++i) {
+        in_lo = _mm256_and_si256(in_lo, _mm256_cmpgt_epi64(lo[i], _mm256_setzero_si256()));
+        in_hi = _mm256_and_si256(in_hi, _mm256_cmpgt_epi64(hi[i], _mm256_setzero_si256()));
+        lo[i] = _mm256_sub_epi64(lo[i], step[i]);
+        hi[i] = _mm256_sub_epi64(hi[i], step[i]);
+      }
+      unsigned mask = unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(in_lo))) |
+                      (unsigned(_mm256_movemask_pd(_mm256_castsi256_pd(in_hi))) << 4);
+      if (x1 - x < 7) mask &= (1u << (x1 - x + 1)) - 1u;
+      if (!mask) continue;
+      const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(x)), lane);
+      _mm256_store_ps(z, _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps()));
+      if (!s.flat) {
+        const __m256 rw = _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
+        for (int k = 0; k < 4; ++k) {
+          _mm256_store_ps(c[0][k], _mm256_mul_ps(plane_at_avx2(s.color[0][k], fx, fy, fused), rw));
+          if (s.sum) _mm256_store_ps(c[1][k], _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw));
+        }
+      }
+      for (; mask; mask &= mask - 1) {
+        const int k = __builtin_ctz(mask);
+        Vec4f c0 = s.flat_color[0], c1 = s.flat_color[1];
+        if (!s.flat) {
+          c0 = {c[0][0][k], c[0][1][k], c[0][2][k], c[0][3][k]};
+          if (s.sum) c1 = {c[1][0][k], c[1][1][k], c[1][2][k], c[1][3][k]};
+        }
+        fragment(x + k, y, z[k], c0, c1);
+      }
+    }
+  }
+}
+
+}  // namespace
+
 // The same operations (-ffp-contract=off still keeps a * b + c unfused where fma_ is off); only
-// std::fma becomes an instruction. Runs only on a CPU with FMA (shade checks).
+// std::fma becomes an instruction, and the float mode's triangles and lines go eight pixels at
+// a time. Runs only on a CPU with FMA (shade checks), AVX2 for the eight-pixel loop.
 template <Arithmetic A>
 template <class EdgeFunctions, class FragmentShading>
 __attribute__((target("fma"))) void Rasterizer<A>::shade_fma(const RasterState& r, const EdgeFunctions& edges,
                                                              const FragmentShading& s, int x0, int x1, int y0,
                                                              int y1) {
+  if constexpr (A == Arithmetic::Float) {
+    if (cpu_has_avx2()) {
+      shade_rows_avx2(edges, s, fma_, x0, x1, y0, y1, [&](int x, int y, float z, const Vec4f& c0, const Vec4f& c1) {
+        fragment(r, x, y, z, c0, c1);
+      });
+      return;
+    }
+  }
   shade_rows(r, edges, s, x0, x1, y0, y1);
 }
 #endif
