@@ -201,14 +201,73 @@ __attribute__((target("avx2,fma"))) inline __m256 plane_at_avx2(const Plane<floa
                : _mm256_add_ps(_mm256_mul_ps(_mm256_set1_ps(p.dady), fy), inner);
 }
 
+__attribute__((target("avx2,fma"))) inline __m256 clamp01_avx2(__m256 x) {  // clamp01, NaN to 0
+  const __m256 one = _mm256_set1_ps(1.0f), zero = _mm256_setzero_ps();
+  const __m256 t = _mm256_blendv_ps(x, one, _mm256_cmp_ps(x, one, _CMP_GT_OQ));
+  return _mm256_blendv_ps(zero, t, _mm256_cmp_ps(x, zero, _CMP_GT_OQ));
+}
+
+__attribute__((target("avx2,fma"))) inline __m256i lanes_of(unsigned mask) {
+  const __m256i bit = _mm256_setr_epi32(1, 2, 4, 8, 16, 32, 64, 128);
+  return _mm256_cmpeq_epi32(_mm256_and_si256(_mm256_set1_epi32(int(mask)), bit), bit);
+}
+
+// Rasterizer::fragment for the covered pixels among x..x+7 of row y (y down): the same depth
+// test, colour sum, clamp and round-half-to-even (cvtps2dq under the default MXCSR, as
+// nearbyint), then the stores pixel by pixel.
+__attribute__((target("avx2,fma"))) void fragments_avx2(Framebuffer& fb, const RasterState& r, int x, int y,
+                                                        unsigned mask, __m256 z, const __m256 (&primary)[4],
+                                                        const __m256 (&secondary)[4]) {
+  const std::size_t i0 = fb.index(x, y);
+  if (r.depth_test && fb.has_depth) {
+    const __m256i zi = _mm256_cvtps_epi32(_mm256_mul_ps(clamp01_avx2(z), _mm256_set1_ps(float(kDepthMax))));
+    auto* depth = reinterpret_cast<int*>(fb.depth.data() + i0);
+    const __m256i stored = _mm256_maskload_epi32(depth, lanes_of(mask));  // 24-bit values: signed compares hold
+    __m256i pass;
+    switch (r.depth_func) {
+      case GL_NEVER: pass = _mm256_setzero_si256(); break;
+      case GL_LESS: pass = _mm256_cmpgt_epi32(stored, zi); break;
+      case GL_EQUAL: pass = _mm256_cmpeq_epi32(zi, stored); break;
+      case GL_LEQUAL: pass = _mm256_xor_si256(_mm256_cmpgt_epi32(zi, stored), _mm256_set1_epi32(-1)); break;
+      case GL_GREATER: pass = _mm256_cmpgt_epi32(zi, stored); break;
+      case GL_NOTEQUAL: pass = _mm256_xor_si256(_mm256_cmpeq_epi32(zi, stored), _mm256_set1_epi32(-1)); break;
+      case GL_GEQUAL: pass = _mm256_xor_si256(_mm256_cmpgt_epi32(stored, zi), _mm256_set1_epi32(-1)); break;
+      default: pass = _mm256_set1_epi32(-1); break;
+    }
+    mask &= unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(pass)));
+    if (!mask) return;
+    if (r.depth_mask) _mm256_maskstore_epi32(depth, lanes_of(mask), zi);
+  }
+  alignas(32) float cf[4][8];
+  alignas(32) int32_t cb[4][8];
+  for (int k = 0; k < 4; ++k) {
+    __m256 out = primary[k];
+    if (r.separate_specular && k < 3) out = _mm256_add_ps(primary[k], secondary[k]);
+    const __m256 c = clamp01_avx2(out);
+    _mm256_store_ps(cf[k], c);
+    _mm256_store_si256(reinterpret_cast<__m256i*>(cb[k]), _mm256_cvtps_epi32(_mm256_mul_ps(c, _mm256_set1_ps(kColorMax))));
+  }
+  for (; mask; mask &= mask - 1) {
+    const int l = __builtin_ctz(mask);
+    const std::size_t i = i0 + std::size_t(l);
+    for (int k = 0; k < 4; ++k) {
+      fb.rgba_float[i * 4 + k] = cf[k][l];
+      fb.rgba8[i * 4 + k] = static_cast<uint8_t>(cb[k][l]);
+    }
+    ++fb.writes[i];
+  }
+}
+
 // The float mode's pixel loop eight pixels at a time: the edge functions in 64-bit lanes, the
 // planes with the same (fused or unfused) multiply-adds and the same division, lane by lane equal
 // to Plane::at; then each covered pixel's fragment in order, as the scalar loop does it.
-template <int N, class Fragment>
-__attribute__((target("avx2,fma"))) void shade_rows_avx2(const Edges<N>& edges, const Shading<float>& s, bool fused,
-                                                         int x0, int x1, int y0, int y1, Fragment&& fragment) {
+template <int N>
+__attribute__((target("avx2,fma"))) void shade_rows_avx2(Framebuffer& fb, const RasterState& r, const Edges<N>& edges,
+                                                         const Shading<float>& s, bool fused, int x0, int x1, int y0,
+                                                         int y1) {
   const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
-  alignas(32) float z[8], c[2][4][8];
+  __m256 c0[4], c1[4];
+  for (int k = 0; k < 4; ++k) c0[k] = _mm256_set1_ps(s.flat_color[0][k]), c1[k] = _mm256_set1_ps(s.flat_color[1][k]);
   for (int y = y0; y <= y1; ++y) {
     // e_i(x) = e0 + 256 (dcdy y - dcdx x): lanes x..x+3 and x+4..x+7, stepped by -256 dcdx * 8.
     __m256i lo[N], hi[N], step[N];
@@ -233,23 +292,15 @@ __attribute__((target("avx2,fma"))) void shade_rows_avx2(const Edges<N>& edges, 
       if (x1 - x < 7) mask &= (1u << (x1 - x + 1)) - 1u;
       if (!mask) continue;
       const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(x)), lane);
-      _mm256_store_ps(z, _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps()));
+      const __m256 z = _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps());
       if (!s.flat) {
         const __m256 rw = _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
         for (int k = 0; k < 4; ++k) {
-          _mm256_store_ps(c[0][k], _mm256_mul_ps(plane_at_avx2(s.color[0][k], fx, fy, fused), rw));
-          if (s.sum) _mm256_store_ps(c[1][k], _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw));
+          c0[k] = _mm256_mul_ps(plane_at_avx2(s.color[0][k], fx, fy, fused), rw);
+          if (s.sum) c1[k] = _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw);
         }
       }
-      for (; mask; mask &= mask - 1) {
-        const int k = __builtin_ctz(mask);
-        Vec4f c0 = s.flat_color[0], c1 = s.flat_color[1];
-        if (!s.flat) {
-          c0 = {c[0][0][k], c[0][1][k], c[0][2][k], c[0][3][k]};
-          if (s.sum) c1 = {c[1][0][k], c[1][1][k], c[1][2][k], c[1][3][k]};
-        }
-        fragment(x + k, y, z[k], c0, c1);
-      }
+      fragments_avx2(fb, r, x, y, mask, z, c0, c1);
     }
   }
 }
@@ -266,9 +317,7 @@ __attribute__((target("fma"))) void Rasterizer<A>::shade_fma(const RasterState& 
                                                              int y1) {
   if constexpr (A == Arithmetic::Float) {
     if (cpu_has_avx2()) {
-      shade_rows_avx2(edges, s, fma_, x0, x1, y0, y1, [&](int x, int y, float z, const Vec4f& c0, const Vec4f& c1) {
-        fragment(r, x, y, z, c0, c1);
-      });
+      shade_rows_avx2(fb_, r, edges, s, fma_, x0, x1, y0, y1);
       return;
     }
   }
