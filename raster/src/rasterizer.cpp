@@ -268,6 +268,10 @@ __attribute__((target("avx2,fma"))) void shade_rows_avx2(Framebuffer& fb, const 
   const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
   __m256 c0[4], c1[4];
   for (int k = 0; k < 4; ++k) c0[k] = _mm256_set1_ps(s.flat_color[0][k]), c1[k] = _mm256_set1_ps(s.flat_color[1][k]);
+  // Without perspective (w equal at the corners: an orthographic projection) the 1/w plane has no
+  // gradient, so every pixel's 1/w is a0 exactly (0 * x + a0, fused or not) and one division serves.
+  const bool constant_w = s.w.dadx == 0.0f && s.w.dady == 0.0f;
+  const __m256 rw_constant = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_set1_ps(s.w.a0));
   for (int y = y0; y <= y1; ++y) {
     // e_i(x) = e0 + 256 (dcdy y - dcdx x): lanes x..x+3 and x+4..x+7, stepped by -256 dcdx * 8.
     __m256i lo[N], hi[N], step[N];
@@ -294,7 +298,7 @@ __attribute__((target("avx2,fma"))) void shade_rows_avx2(Framebuffer& fb, const 
       const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(x)), lane);
       const __m256 z = _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps());
       if (!s.flat) {
-        const __m256 rw = _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
+        const __m256 rw = constant_w ? rw_constant : _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
         for (int k = 0; k < 4; ++k) {
           c0[k] = _mm256_mul_ps(plane_at_avx2(s.color[0][k], fx, fy, fused), rw);
           if (s.sum) c1[k] = _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw);
