@@ -58,6 +58,12 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
   machine_.set_deviations(options.deviations);
   machine_.set_keep_lighting_inputs(options.keep_lighting_inputs);
   machine_.set_fast_lighting(options.fast_lighting, options.lighting_threads);
+  machine_.set_draw_sink(
+      [this](raster::ProcessedDraw<A>& d) {
+        std::optional<raster::ProcessedDraw<A>> chunk = std::move(d);
+        drawn(chunk, sink_path_);
+      },
+      options.stream_batches);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) {
     rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
@@ -455,11 +461,13 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::EnableClientState: record(m.client_state(u(0), true)); break;
     case Fn::DisableClientState: record(m.client_state(u(0), false)); break;
     case Fn::DrawArrays:
+      sink_path_ = raster::DrawPath::Arrays;
       record(m.draw_arrays(u(0), static_cast<int>(n(1)), static_cast<int>(n(2)), &drawn_out));
       path = raster::DrawPath::Arrays;
       break;
     case Fn::DrawElements: {
       const Pointer p = pointer(c.args[3], arrays);
+      sink_path_ = raster::DrawPath::Elements;
       record(m.draw_elements(u(0), static_cast<int>(n(1)), u(2), p.data, p.bytes, &drawn_out));
       path = raster::DrawPath::Elements;
       break;
@@ -494,10 +502,12 @@ EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options
   run.log = replay(scene, backend, ro);
   run.frame_seconds = std::move(backend.frame_seconds());
   run.lit_vertices = backend.lit_vertices();
+  run.streamed_chunks = backend.streamed_chunks();
   run.feedback = backend.feedback().take();
   run.draws = std::move(backend.draws());
   run.frames = std::move(backend.frames());
   run.final_state = backend.machine();
+  run.final_state.set_draw_sink({}, 0);  // the copy must not call back into this backend
   run.unmodelled_vbo_splits = backend.vbo().unmodelled_splits();
   return run;
 }

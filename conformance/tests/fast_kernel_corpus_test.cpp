@@ -60,3 +60,34 @@ TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[c
   if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) CHECK(covered_draws * 2 > draws);
   WARN(covered_draws << " of " << draws << " draws ran the fast kernel");
 }
+
+TEST_CASE("streaming long array draws in chunks changes no vertex and no pixel", "[conformance][stream]") {
+  // Chunks of one rasterizer batch (4095 or 4096 vertices), the finest split, against whole draws.
+  std::size_t chunks = 0;
+  for (const auto& file : fc::collect_scenes({FL_CORPUS_DIR})) {
+    const auto scene = fl::scenes::load_scene(file);
+    INFO(file.filename().string());
+    fc::EngineOptions whole;
+    whole.llvmpipe_program = true;
+    whole.stream_batches = 0;
+    fc::EngineOptions streamed = whole;
+    streamed.stream_batches = 1;
+    const auto a = fc::run_engine<Arithmetic::Float>(scene, whole);
+    const auto b = fc::run_engine<Arithmetic::Float>(scene, streamed);
+    chunks += b.streamed_chunks;
+    CHECK(a.log.errors == b.log.errors);
+    REQUIRE(a.feedback.size() == b.feedback.size());
+    for (std::size_t i = 0; i < a.feedback.size(); ++i) {
+      REQUIRE(a.feedback[i].count == b.feedback[i].count);
+      for (int k = 0; k < a.feedback[i].count; ++k) REQUIRE(same_vertex(a.feedback[i].v[k], b.feedback[i].v[k]));
+    }
+    REQUIRE(a.frames.size() == b.frames.size());
+    for (std::size_t f = 0; f < a.frames.size(); ++f) {
+      CHECK(a.frames[f].rgba8 == b.frames[f].rgba8);
+      CHECK(a.frames[f].depth == b.frames[f].depth);
+    }
+  }
+  // The corpus must have long enough draws for the test to mean something.
+  CHECK(chunks > 0);
+  WARN(chunks << " chunks streamed ahead of their draws' last");
+}

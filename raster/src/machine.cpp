@@ -2,6 +2,7 @@
 // processing (lighting and clip coordinates) for every draw.
 #include "fixedlight/raster/machine.h"
 #include "fixedlight/raster/parallel.h"
+#include "fixedlight/raster/raster_constants.h"
 
 #include <GL/gl.h>
 
@@ -641,12 +642,60 @@ GLError Machine<A>::array_element(int i) {
 }
 
 template <Arithmetic A>
+std::size_t Machine<A>::stream_chunk(uint32_t mode) const {
+  if (!draw_sink_ || stream_batches_ == 0) return 0;
+  uint32_t per = 0;
+  switch (mode) {
+    case GL_POINTS: per = 1; break;
+    case GL_LINES: per = 2; break;
+    case GL_TRIANGLES: per = 3; break;
+    case GL_QUADS: per = 4; break;
+    default: return 0;  // strips, fans, loops and polygons share vertices across any split
+  }
+  return std::size_t(stream_batches_) * ((kBatchVertices / per) * per);  // the rasterizer's batch size
+}
+
+template <Arithmetic A>
+template <class IndexOf>
+GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, std::size_t chunk, const IndexOf& index_of,
+                                  std::optional<ProcessedDraw<A>>* out) {
+  // GL draws nothing when an element lies outside the bound arrays; the arrays' extents make the
+  // fetchable indices one interval, so the smallest and the largest index decide for all, before
+  // any chunk is drawn.
+  int lo = index_of(0), hi = lo;
+  for (std::size_t k = 1; k < count; ++k) lo = std::min(lo, index_of(k)), hi = std::max(hi, index_of(k));
+  PendingVertex probe{};
+  if (!fetch(lo, &probe) || !fetch(hi, &probe)) return GLError::NoError;
+  std::vector<PendingVertex> verts;
+  for (std::size_t begin = 0; begin < count; begin += chunk) {
+    const std::size_t n = std::min(chunk, count - begin);
+    verts.resize(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      fetch(index_of(begin + k), &verts[k]);
+      verts[k].material = 0;
+      verts[k].stream_index = next_stream_index_++;
+    }
+    std::optional<ProcessedDraw<A>> d;
+    process(mode, verts, {lighting_.material}, 0, &d);
+    if (begin + n < count) {
+      ++streamed_chunks_;
+      draw_sink_(*d);
+    } else {
+      *out = std::move(d);
+    }
+  }
+  return GLError::NoError;
+}
+
+template <Arithmetic A>
 GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
                                 std::optional<ProcessedDraw<A>>* out) {
   if (in_begin_end_) return GLError::InvalidOperation;
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
   if (!vertex_array_.enabled) return GLError::NoError;
+  if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
+    return draw_streamed(mode, std::size_t(count), chunk, [&](std::size_t k) { return first + int(k); }, out);
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     if (!fetch(first + k, &verts[k])) return GLError::NoError;
@@ -668,6 +717,14 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   if (!vertex_array_.enabled) return GLError::NoError;
   const std::size_t isz = type_size(type);
   if (static_cast<std::size_t>(count) * isz > bytes) return GLError::NoError;
+  auto index_of = [&](std::size_t k) {
+    const std::byte* p = indices + k * isz;
+    return static_cast<int>(type == GL_UNSIGNED_BYTE    ? read_scalar<uint8_t>(p)
+                            : type == GL_UNSIGNED_SHORT ? read_scalar<uint16_t>(p)
+                                                        : read_scalar<uint32_t>(p));
+  };
+  if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
+    return draw_streamed(mode, std::size_t(count), chunk, index_of, out);
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   for (int k = 0; k < count; ++k) {
     const std::byte* p = indices + k * isz;

@@ -27,6 +27,7 @@ struct EngineRun {
   uint32_t unmodelled_vbo_splits = 0;
   std::vector<double> frame_seconds;  // wall time of each frame, from the previous frame's end
   uint64_t lit_vertices = 0;          // vertices the lighting stage processed, over all draws
+  uint64_t streamed_chunks = 0;       // chunks of long array draws drawn ahead of their last
 };
 
 struct EngineOptions {
@@ -39,6 +40,9 @@ struct EngineOptions {
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test
   bool fast_lighting = false;     // float mode: the fast kernel (bit-identical; for speed)
+  // Long array draws of independent primitives go through the pipeline in chunks of this many
+  // rasterizer batches (raster::Machine::set_draw_sink): memory bounded by a chunk; 0: whole draws.
+  uint32_t stream_batches = 32;
   unsigned lighting_threads = 0;  // its threads (0: one per core)
   bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
   // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
@@ -70,12 +74,14 @@ class EngineBackend : public Backend {
   std::vector<double>& frame_seconds() { return frame_seconds_; }
   uint64_t lit_vertices() const { return lit_vertices_; }
   const VboModel& vbo() const { return vbo_; }
+  uint64_t streamed_chunks() const { return machine_.streamed_chunks(); }
 
  private:
   void record(GLError e) {
     if (error_ == GLError::NoError) error_ = e;  // GL keeps the first error until glGetError
   }
   void drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path);
+  raster::DrawPath sink_path_ = raster::DrawPath::Arrays;  // the array draw the machine is streaming
   void flush_pending();
   // The vbo model's part of a call: before it (flushes that precede the call's effect) and after
   // it (flushes that depend on whether it changed state or raised an error).

@@ -11,6 +11,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <span>
@@ -102,6 +103,16 @@ class Machine {
   // Keep every draw's lighting inputs in ProcessedDraw::lighting_inputs (for term attribution).
   void set_keep_lighting_inputs(bool on) { keep_lighting_inputs_ = on; }
   // Float mode: light with the fast kernel where it covers the state (bit-identical results).
+  // Streaming: glDrawArrays/glDrawElements of independent primitives (points, lines, triangles,
+  // quads) longer than `batches` of the rasterizer's batches are processed chunk by chunk, every
+  // chunk but the last handed to `sink` as its own draw, so that no stage holds a copy of the
+  // whole draw. The chunks end on batch boundaries, where llvmpipe's draw module splits anyway,
+  // so pixels and feedback do not change (a test proves it). No sink, or batches 0: whole draws.
+  void set_draw_sink(std::function<void(ProcessedDraw<A>&)> sink, uint32_t batches) {
+    draw_sink_ = std::move(sink);
+    stream_batches_ = batches;
+  }
+  uint64_t streamed_chunks() const { return streamed_chunks_; }
   void set_fast_lighting(bool on, unsigned threads = 0) {
     fast_lighting_ = on;
     lighting_threads_ = threads;
@@ -234,6 +245,13 @@ class Machine {
   uint32_t deviations_ = 0;
   bool keep_lighting_inputs_ = false;
   bool fast_lighting_ = false;
+  std::function<void(ProcessedDraw<A>&)> draw_sink_;
+  uint32_t stream_batches_ = 0;
+  uint64_t streamed_chunks_ = 0;  // chunks handed to the sink
+  std::size_t stream_chunk(uint32_t mode) const;
+  template <class IndexOf>
+  GLError draw_streamed(uint32_t mode, std::size_t count, std::size_t chunk, const IndexOf& index_of,
+                        std::optional<ProcessedDraw<A>>* out);
   unsigned lighting_threads_ = 0;
   bool llvmpipe_program_ = false;
   uint64_t next_stream_index_ = 0;
