@@ -1,5 +1,5 @@
-// The fast kernel on the whole corpus, without OSMesa: every scene's feedback and every frame's
-// pixels bit-identical to the generic float path, in both program flavours.
+// Without OSMesa, on the whole corpus: the fast kernel against the generic float path (both
+// program flavours), and streamed array draws against whole ones, feedback and pixels bit for bit.
 #include <catch2/catch.hpp>
 
 #include <cstring>
@@ -18,6 +18,20 @@ bool same_vertex(const fl::raster::FeedbackVertex<float>& a, const fl::raster::F
          std::memcmp(&a.secondary, &b.secondary, sizeof a.secondary) == 0 && a.source == b.source;
 }
 
+// Two runs' feedback (every vertex, bit for bit) and frames (colour and depth) are the same.
+void require_same_output(const fc::EngineRun<Arithmetic::Float>& a, const fc::EngineRun<Arithmetic::Float>& b) {
+  REQUIRE(a.feedback.size() == b.feedback.size());
+  for (std::size_t i = 0; i < a.feedback.size(); ++i) {
+    REQUIRE(a.feedback[i].count == b.feedback[i].count);
+    for (int k = 0; k < a.feedback[i].count; ++k) REQUIRE(same_vertex(a.feedback[i].v[k], b.feedback[i].v[k]));
+  }
+  REQUIRE(a.frames.size() == b.frames.size());
+  for (std::size_t f = 0; f < a.frames.size(); ++f) {
+    CHECK(a.frames[f].rgba8 == b.frames[f].rgba8);
+    CHECK(a.frames[f].depth == b.frames[f].depth);
+  }
+}
+
 }  // namespace
 
 TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[conformance][fast]") {
@@ -33,16 +47,7 @@ TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[c
       fast.fast_lighting = true;
       const auto a = fc::run_engine<Arithmetic::Float>(scene, generic);
       const auto b = fc::run_engine<Arithmetic::Float>(scene, fast);
-      REQUIRE(a.feedback.size() == b.feedback.size());
-      for (std::size_t i = 0; i < a.feedback.size(); ++i) {
-        REQUIRE(a.feedback[i].count == b.feedback[i].count);
-        for (int k = 0; k < a.feedback[i].count; ++k) REQUIRE(same_vertex(a.feedback[i].v[k], b.feedback[i].v[k]));
-      }
-      REQUIRE(a.frames.size() == b.frames.size());
-      for (std::size_t f = 0; f < a.frames.size(); ++f) {
-        CHECK(a.frames[f].rgba8 == b.frames[f].rgba8);
-        CHECK(a.frames[f].depth == b.frames[f].depth);
-      }
+      require_same_output(a, b);
       for (const auto& d : b.draws) {
         ++draws;
         if (d.lighting_inputs) {
@@ -76,16 +81,7 @@ TEST_CASE("streaming long array draws in chunks changes no vertex and no pixel",
     const auto b = fc::run_engine<Arithmetic::Float>(scene, streamed);
     chunks += b.streamed_chunks;
     CHECK(a.log.errors == b.log.errors);
-    REQUIRE(a.feedback.size() == b.feedback.size());
-    for (std::size_t i = 0; i < a.feedback.size(); ++i) {
-      REQUIRE(a.feedback[i].count == b.feedback[i].count);
-      for (int k = 0; k < a.feedback[i].count; ++k) REQUIRE(same_vertex(a.feedback[i].v[k], b.feedback[i].v[k]));
-    }
-    REQUIRE(a.frames.size() == b.frames.size());
-    for (std::size_t f = 0; f < a.frames.size(); ++f) {
-      CHECK(a.frames[f].rgba8 == b.frames[f].rgba8);
-      CHECK(a.frames[f].depth == b.frames[f].depth);
-    }
+    require_same_output(a, b);
   }
   // The corpus must have long enough draws for the test to mean something.
   CHECK(chunks > 0);
