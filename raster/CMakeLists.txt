@@ -8,3 +8,10 @@ file(GLOB raster_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_tes
 if(raster_tests)
   fl_add_tests(raster_tests fl_raster ${raster_tests})
 endif()
+
+# Rasterizer micro-benchmarks (Google Benchmark): build/bin/fl_raster_bench.
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(fl_raster_bench ${CMAKE_CURRENT_SOURCE_DIR}/bench/raster_bench.cpp)
+  target_link_libraries(fl_raster_bench PRIVATE fl_raster benchmark::benchmark)
+endif()
