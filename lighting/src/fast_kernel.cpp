@@ -8,10 +8,9 @@
 #include <array>
 #include <bit>
 #include <cmath>
-#include <thread>
-#include <vector>
 
 #include "fixedlight/lighting/fp_env.h"
+#include "fixedlight/lighting/parallel.h"
 
 #if defined(__x86_64__)
 #include <immintrin.h>
@@ -313,13 +312,6 @@ constexpr std::array<BatchFn, sizeof...(kBits)> batch_table(std::integer_sequenc
 }
 constexpr auto kBatchTable = batch_table(std::make_integer_sequence<int, 32>{});
 
-void light_range(BatchFn fn, const DerivedLighting<float>& d, const LightingInput<float>* in, std::size_t n,
-                 LitColor<float>* out) {
-  const DenormalsAreZero fp_env(true);  // per thread: the reference's flush-to-zero setting
-  for (std::size_t i = 0; i < n; i += kLanes)
-    fn(d, in + i, static_cast<int>(std::min<std::size_t>(kLanes, n - i)), out + i);
-}
-
 }  // namespace
 
 void light(const DerivedLighting<float>& d, std::span<const LightingInput<float>> in, std::span<LitColor<float>> out,
@@ -328,27 +320,15 @@ void light(const DerivedLighting<float>& d, std::span<const LightingInput<float>
   const int bits = (d.gallivm ? 1 : 0) | (k.two_side ? 2 : 0) | (k.local_viewer ? 4 : 0) | (k.shininess_zero ? 8 : 0) |
                    (k.separate_specular ? 16 : 0);
   const BatchFn fn = kBatchTable[bits];
-  const std::size_t n = in.size();
-  // Threads only pay for large batches; each takes a contiguous run of whole 8-vertex batches.
+  // Threads only pay for large batches; the reference's flush-to-zero setting in every part.
   constexpr std::size_t kMinPerThread = 16384;
-  const std::size_t most = n / kMinPerThread;
-  if (threads == 0 && most > 1) {
-    static const unsigned cores = std::max(1u, std::thread::hardware_concurrency());  // a system call: once
-    threads = cores;
-  }
-  const std::size_t parts = std::max<std::size_t>(1, std::min<std::size_t>(threads, most));
-  if (parts == 1) {
-    light_range(fn, d, in.data(), n, out.data());
-    return;
-  }
-  const std::size_t per = (n / parts + kLanes - 1) / kLanes * kLanes;
-  std::vector<std::thread> pool;
-  for (std::size_t p = 1; p < parts; ++p) {
-    const std::size_t begin = std::min(n, p * per), end = std::min(n, begin + per);
-    if (begin < end) pool.emplace_back(light_range, fn, std::cref(d), in.data() + begin, end - begin, out.data() + begin);
-  }
-  light_range(fn, d, in.data(), std::min(n, per), out.data());
-  for (std::thread& t : pool) t.join();
+  parallel_for(
+      in.size(), kMinPerThread, true,
+      [&](std::size_t begin, std::size_t end) {
+        for (std::size_t i = begin; i < end; i += kLanes)
+          fn(d, in.data() + i, static_cast<int>(std::min<std::size_t>(kLanes, end - i)), out.data() + i);
+      },
+      threads);
 }
 
 #pragma GCC pop_options

@@ -1,14 +1,10 @@
-// Per-vertex stages over threads: a large range split into contiguous parts, one per core. Each
-// part runs under the caller's floating-point setting (the float mode's flush-to-zero is per
-// thread), and each element is computed alone, so the result never depends on the thread count.
+// The raster stages' thresholds for spreading work over threads (fl::parallel_for, in
+// lighting/parallel.h): per-vertex stages of large draws and the rows of large primitives.
 #pragma once
 
-#include <algorithm>
 #include <cstddef>
-#include <thread>
-#include <vector>
 
-#include "fixedlight/lighting/fp_env.h"
+#include "fixedlight/lighting/parallel.h"
 
 namespace fl::raster {
 
@@ -18,47 +14,6 @@ constexpr std::size_t kVerticesPerThread = 32768;
 // Below twice this many pixels a triangle's rows stay on one thread.
 constexpr std::size_t kPixelsPerThread = 65536;
 
-// Calls fn(begin, end) over [0, n): on the calling thread alone below 2 * min_per_thread.
-// `denormals_are_zero`: the parts run with flush-to-zero on; otherwise with the caller's setting.
-template <class F>
-void parallel_for(std::size_t n, std::size_t min_per_thread, bool denormals_are_zero, F&& fn) {
-  const std::size_t most = min_per_thread ? n / min_per_thread : 1;
-  if (most < 2) {
-    const DenormalsAreZero env(denormals_are_zero);
-    fn(std::size_t(0), n);
-    return;
-  }
-  static const unsigned cores = std::max(1u, std::thread::hardware_concurrency());  // a system call: once
-  const std::size_t parts = std::min<std::size_t>(cores, most);
-  if (parts < 2) {
-    const DenormalsAreZero env(denormals_are_zero);
-    fn(std::size_t(0), n);
-    return;
-  }
-  const std::size_t per = (n + parts - 1) / parts;
-#ifdef FL_HAVE_MXCSR
-  const unsigned caller_csr = _mm_getcsr();
-#endif
-  auto run = [&](std::size_t begin, std::size_t end) {
-#ifdef FL_HAVE_MXCSR
-    const unsigned saved = _mm_getcsr();
-    _mm_setcsr(caller_csr);
-#endif
-    {
-      const DenormalsAreZero env(denormals_are_zero);
-      fn(begin, end);
-    }
-#ifdef FL_HAVE_MXCSR
-    _mm_setcsr(saved);
-#endif
-  };
-  std::vector<std::thread> pool;
-  for (std::size_t p = 1; p < parts; ++p) {
-    const std::size_t begin = std::min(n, p * per), end = std::min(n, begin + per);
-    if (begin < end) pool.emplace_back(run, begin, end);
-  }
-  run(0, std::min(n, per));
-  for (std::thread& t : pool) t.join();
-}
+using fl::parallel_for;
 
 }  // namespace fl::raster
