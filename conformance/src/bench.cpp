@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <ostream>
 
 #include "fixedlight/conformance/engine_backend.h"
@@ -184,15 +185,17 @@ double median_of(std::vector<double> v) {
   return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
-void set_times(ModeResult& r, const std::vector<double>& seconds, uint64_t lit_per_frame, uint64_t pixels_per_frame) {
+void set_times(ModeResult& r, const std::vector<double>& seconds) {
   r.frame_seconds = seconds;
   r.median = median_of(seconds);
   r.min = seconds.empty() ? 0.0 : *std::min_element(seconds.begin(), seconds.end());
   r.max = seconds.empty() ? 0.0 : *std::max_element(seconds.begin(), seconds.end());
-  if (r.median > 0.0) {
-    r.lit_vertices_per_second = double(lit_per_frame) / r.median;
-    r.pixels_per_second = double(pixels_per_frame) / r.median;
-  }
+}
+
+void set_rates(ModeResult& r, uint64_t lit_per_frame, uint64_t pixels_per_frame) {
+  if (!r.ok || r.median <= 0.0) return;
+  r.lit_vertices_per_second = double(lit_per_frame) / r.median;
+  r.pixels_per_second = double(pixels_per_frame) / r.median;
 }
 
 void set_vertex_error(ModeResult& r, const VertexDiff& d) {
@@ -273,14 +276,13 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
   b.frames = scene.frame_ends.size();
   const uint64_t pixels_per_frame = uint64_t(b.width) * uint64_t(b.height);
 
-  // The truth: the spec mode's feedback and frames (without error measurement, only its count
-  // of lit vertices, from a run without feedback).
-  EngineOptions truth_options;
-  truth_options.feedback = truth_options.keep_frames = options.errors;
-  truth_options.rasterize = options.errors;
-  const EngineRun<Arithmetic::Spec> truth = run_engine<Arithmetic::Spec>(scene, truth_options);
+  // The truth, when the errors are measured: the spec mode's feedback and frames.
+  EngineRun<Arithmetic::Spec> truth;
+  if (options.errors) truth = run_engine<Arithmetic::Spec>(scene, EngineOptions{});
   const std::vector<Rgba8Image> truth_images = images_of(truth.frames);
-  b.lit_vertices_per_frame = b.frames ? truth.lit_vertices / b.frames : truth.lit_vertices;
+  // Lit vertices per frame, as the engine counts them: from any engine run of this scene.
+  std::optional<uint64_t> lit_total;
+  if (options.errors) lit_total = truth.lit_vertices;
 
   for (BenchMode mode : options.modes) {
     ModeResult r;
@@ -299,7 +301,7 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
         continue;
       }
       r.ok = true;
-      set_times(r, timed.frame_seconds, b.lit_vertices_per_frame, pixels_per_frame);
+      set_times(r, timed.frame_seconds);
       if (options.errors) {
         set_pixel_error(r, truth_images, images_of(timed.frames));
         ReferenceOptions fo;
@@ -322,13 +324,15 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
         if (mode == BenchMode::Spec) {
           const auto run = run_engine<Arithmetic::Spec>(scene, eo);
           seconds.insert(seconds.end(), run.frame_seconds.begin(), run.frame_seconds.end());
+          lit_total = run.lit_vertices;
         } else {
           const auto run = run_engine<Arithmetic::Float>(scene, eo);
           seconds.insert(seconds.end(), run.frame_seconds.begin(), run.frame_seconds.end());
+          lit_total = run.lit_vertices;
         }
       }
       r.ok = true;
-      set_times(r, seconds, b.lit_vertices_per_frame, pixels_per_frame);
+      set_times(r, seconds);
       if (options.errors) {
         if (mode == BenchMode::Spec) {
           r.vertex_error_measured = r.pixel_error_measured = true;  // the truth itself: exact
@@ -345,6 +349,14 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
     }
     b.modes.push_back(r);
   }
+  if (!lit_total) {  // only OSMesa modes ran: count with the cheapest engine run (no pixels, no feedback)
+    EngineOptions count;
+    count.rasterize = count.feedback = count.errors = false;
+    count.fast_lighting = true;
+    lit_total = run_engine<Arithmetic::Float>(scene, count).lit_vertices;
+  }
+  b.lit_vertices_per_frame = b.frames ? *lit_total / b.frames : *lit_total;
+  for (ModeResult& r : b.modes) set_rates(r, b.lit_vertices_per_frame, pixels_per_frame);
   return b;
 }
 
