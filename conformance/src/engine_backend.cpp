@@ -461,15 +461,13 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::EnableClientState: record(m.client_state(u(0), true)); break;
     case Fn::DisableClientState: record(m.client_state(u(0), false)); break;
     case Fn::DrawArrays:
-      sink_path_ = raster::DrawPath::Arrays;
+      path = sink_path_ = raster::DrawPath::Arrays;  // the sink draws a streamed draw's chunks with it
       record(m.draw_arrays(u(0), static_cast<int>(n(1)), static_cast<int>(n(2)), &drawn_out));
-      path = raster::DrawPath::Arrays;
       break;
     case Fn::DrawElements: {
       const Pointer p = pointer(c.args[3], arrays);
-      sink_path_ = raster::DrawPath::Elements;
+      path = sink_path_ = raster::DrawPath::Elements;
       record(m.draw_elements(u(0), static_cast<int>(n(1)), u(2), p.data, p.bytes, &drawn_out));
-      path = raster::DrawPath::Elements;
       break;
     }
     case Fn::ArrayElement: record(m.array_element(static_cast<int>(n(0)))); break;
