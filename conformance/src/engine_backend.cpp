@@ -62,6 +62,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
       [this](raster::ProcessedDraw<A>& d) {
         std::optional<raster::ProcessedDraw<A>> chunk = std::move(d);
         drawn(chunk, sink_path_);
+        if (chunk) d = std::move(*chunk);  // back to the machine, which recycles its buffers
       },
       options.stream_batches);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
@@ -489,6 +490,7 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     else if (!before.color_keeps_alpha) vbo_color_alpha_ = 1.0f;  // reset to its default, or not stored
   }
   drawn(drawn_out, path);
+  if (drawn_out) m.recycle(*drawn_out);
 }
 
 template <Arithmetic A>

@@ -128,25 +128,75 @@ void copy_flat(PostVertex<T>& dst, const PostVertex<T>& src) {
 
 }  // namespace
 
+namespace {
+
+// The per-vertex body of post_vertices over [begin, end), inlined into each caller below.
+template <Arithmetic A, bool kFused>
+[[gnu::always_inline]] inline void post_range(const ProcessedDraw<A>& d, const ViewportTransform<Scalar<A>>& vp,
+                                              bool clamp_colors, PostVertex<Scalar<A>>* out, std::size_t begin,
+                                              std::size_t end) {
+  using T = Scalar<A>;
+  for (std::size_t i = begin; i < end; ++i) {
+    // Every field is written: `out` may hold the vertices of an earlier draw.
+    PostVertex<T>& v = out[i];
+    v.clip = d.clip[i];
+    v.clipmask = clip_mask(v.clip);
+    v.window = {};
+    if (v.clipmask == 0) {
+      // window_from_clip, written out here so that it inlines (with one FMA instruction each in
+      // post_range_fma).
+      const Vec4<T>& c = v.clip;
+      const T oow = T(1) / c.w;
+      if constexpr (kFused)
+        v.window = {std::fma(c.x * oow, vp.scale.x, vp.translate.x), std::fma(c.y * oow, vp.scale.y, vp.translate.y),
+                    std::fma(c.z * oow, vp.scale.z, vp.translate.z), oow};
+      else
+        v.window = {c.x * oow * vp.scale.x + vp.translate.x, c.y * oow * vp.scale.y + vp.translate.y,
+                    c.z * oow * vp.scale.z + vp.translate.z, oow};
+    }
+    for (int f = 0; f < 2; ++f) {
+      v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
+      v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
+    }
+    v.edgeflag = true;
+    v.color_stale = false;
+    v.source = static_cast<int64_t>(d.stream_index[i]);
+  }
+}
+
+#if defined(__x86_64__)
+// The fused viewport of an FMA CPU, compiled for FMA so that std::fma is one instruction rather
+// than a call into libm per coordinate (the same roundings either way).
+__attribute__((target("fma"))) void post_range_fma(const ProcessedDraw<Arithmetic::Float>& d,
+                                                   const ViewportTransform<float>& vp, bool clamp_colors,
+                                                   PostVertex<float>* out, std::size_t begin, std::size_t end) {
+  post_range<Arithmetic::Float, true>(d, vp, clamp_colors, out, begin, end);
+}
+#endif
+
+}  // namespace
+
+template <Arithmetic A>
+void post_vertices_into(const ProcessedDraw<A>& d, int framebuffer_height, bool clamp_colors, bool fused_viewport,
+                        std::vector<PostVertex<Scalar<A>>>& out) {
+  const auto vp = viewport_transform<A>(d.raster, framebuffer_height);
+  out.resize(d.size());
+  parallel_for(d.size(), kVerticesPerThread, A == Arithmetic::Float, [&](std::size_t begin, std::size_t end) {
+#if defined(__x86_64__)
+    if constexpr (A == Arithmetic::Float) {
+      if (fused_viewport && cpu_has_fma()) return post_range_fma(d, vp, clamp_colors, out.data(), begin, end);
+    }
+#endif
+    if (fused_viewport) post_range<A, true>(d, vp, clamp_colors, out.data(), begin, end);
+    else post_range<A, false>(d, vp, clamp_colors, out.data(), begin, end);
+  });
+}
+
 template <Arithmetic A>
 std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int framebuffer_height,
                                                  bool clamp_colors, bool fused_viewport) {
-  using T = Scalar<A>;
-  const auto vp = viewport_transform<A>(d.raster, framebuffer_height);
-  std::vector<PostVertex<T>> out(d.size());
-  parallel_for(d.size(), kVerticesPerThread, A == Arithmetic::Float, [&](std::size_t begin, std::size_t end) {
-    for (std::size_t i = begin; i < end; ++i) {
-      PostVertex<T>& v = out[i];
-      v.clip = d.clip[i];
-      v.clipmask = clip_mask(v.clip);
-      if (v.clipmask == 0) v.window = window_from_clip(v.clip, vp, fused_viewport);
-      for (int f = 0; f < 2; ++f) {
-        v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
-        v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
-      }
-      v.source = static_cast<int64_t>(d.stream_index[i]);
-    }
-  });
+  std::vector<PostVertex<Scalar<A>>> out;
+  post_vertices_into<A>(d, framebuffer_height, clamp_colors, fused_viewport, out);
   return out;
 }
 
@@ -363,12 +413,16 @@ T triangle_det(const PostVertex<T>& a, const PostVertex<T>& b, const PostVertex<
 
 template ViewportTransform<float> viewport_transform<Arithmetic::Float>(const RasterState&, int);
 template std::vector<PostVertex<float>> post_vertices<Arithmetic::Float>(const ProcessedDraw<Arithmetic::Float>&, int, bool, bool);
+template void post_vertices_into<Arithmetic::Float>(const ProcessedDraw<Arithmetic::Float>&, int, bool, bool,
+                                                    std::vector<PostVertex<float>>&);
 template std::vector<Primitive> clip_triangle<Arithmetic::Float>(std::vector<PostVertex<float>>&, const Primitive&,
                                                    const ViewportTransform<float>&, bool);
 template bool clip_line<Arithmetic::Float>(std::vector<PostVertex<float>>&, Primitive&, const ViewportTransform<float>&,
                              bool);
 template ViewportTransform<double> viewport_transform<Arithmetic::Spec>(const RasterState&, int);
 template std::vector<PostVertex<double>> post_vertices<Arithmetic::Spec>(const ProcessedDraw<Arithmetic::Spec>&, int, bool, bool);
+template void post_vertices_into<Arithmetic::Spec>(const ProcessedDraw<Arithmetic::Spec>&, int, bool, bool,
+                                                   std::vector<PostVertex<double>>&);
 template std::vector<Primitive> clip_triangle<Arithmetic::Spec>(std::vector<PostVertex<double>>&, const Primitive&,
                                                    const ViewportTransform<double>&, bool);
 template bool clip_line<Arithmetic::Spec>(std::vector<PostVertex<double>>&, Primitive&, const ViewportTransform<double>&,

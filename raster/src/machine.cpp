@@ -8,6 +8,7 @@
 
 #include "fixedlight/lighting/fp_env.h"
 
+#include <atomic>
 #include <cmath>
 #include <cstring>
 
@@ -609,7 +610,42 @@ bool Machine<A>::read_element(const ClientArray& a, int i, double out[4], bool i
 }
 
 template <Arithmetic A>
-bool Machine<A>::fetch(int i, PendingVertex* v) {
+bool Machine<A>::fetch(int i, PendingVertex* v) const {
+  // Float arrays, the common case, read straight into the vertex: the same values as the
+  // general path below, without its round trip through doubles in memory (each component is one
+  // 4-byte load, so no store has to be forwarded to a wider load).
+  auto float_element = [i](const ClientArray& a) -> const std::byte* {
+    const std::size_t bytes = sizeof(float) * std::size_t(a.size);
+    const int64_t offset = int64_t(i) * (a.stride ? int64_t(a.stride) : int64_t(bytes));
+    if (i < 0 || a.data == nullptr || offset < 0 || std::size_t(offset) + bytes > a.bytes) return nullptr;
+    return a.data + offset;
+  };
+  auto component = [](const std::byte* p, int c) {
+    float f;
+    std::memcpy(&f, p + sizeof(float) * std::size_t(c), sizeof(float));
+    return f;
+  };
+  if (vertex_array_.type == GL_FLOAT && (!normal_array_.enabled || normal_array_.type == GL_FLOAT) &&
+      (!color_array_.enabled || color_array_.type == GL_FLOAT)) {
+    const std::byte* p = float_element(vertex_array_);
+    if (!p) return false;
+    const int ps = vertex_array_.size;
+    v->position = {T(component(p, 0)), T(component(p, 1)), ps > 2 ? T(component(p, 2)) : T(0),
+                   ps > 3 ? T(component(p, 3)) : T(1)};
+    v->normal = current_normal_;
+    if (normal_array_.enabled) {
+      const std::byte* n = float_element(normal_array_);
+      if (!n) return false;
+      v->normal = {T(component(n, 0)), T(component(n, 1)), T(component(n, 2))};
+    }
+    v->color = current_color_;
+    if (color_array_.enabled) {
+      const std::byte* c = float_element(color_array_);
+      if (!c) return false;
+      v->color = {component(c, 0), component(c, 1), component(c, 2), color_array_.size > 3 ? component(c, 3) : 1.0f};
+    }
+    return true;
+  }
   double pos[4] = {0, 0, 0, 1};
   if (!read_element(vertex_array_, i, pos, false)) return false;
   v->position = {T(pos[0]), T(pos[1]), T(pos[2]), T(pos[3])};
@@ -642,6 +678,27 @@ GLError Machine<A>::array_element(int i) {
 }
 
 template <Arithmetic A>
+template <class IndexOf>
+std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, PendingVertex* out) {
+  std::atomic<std::size_t> first_outside{count};
+  parallel_for(count, kVerticesPerThread, false, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t k = begin; k < end; ++k) {
+      if (!fetch(index_of(k), &out[k])) {
+        std::size_t seen = first_outside.load();
+        while (k < seen && !first_outside.compare_exchange_weak(seen, k)) {
+        }
+        return;
+      }
+      out[k].material = 0;
+      out[k].stream_index = next_stream_index_ + k;
+    }
+  });
+  const std::size_t fetched = first_outside.load();
+  next_stream_index_ += fetched;
+  return fetched;
+}
+
+template <Arithmetic A>
 std::size_t Machine<A>::stream_chunk(uint32_t mode) const {
   if (!draw_sink_ || stream_batches_ == 0) return 0;
   uint32_t per = 0;
@@ -670,16 +727,13 @@ GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, std::size_t 
   for (std::size_t begin = 0; begin < count; begin += chunk) {
     const std::size_t n = std::min(chunk, count - begin);
     verts.resize(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      fetch(index_of(begin + k), &verts[k]);
-      verts[k].material = 0;
-      verts[k].stream_index = next_stream_index_++;
-    }
+    fetch_all(n, [&](std::size_t k) { return index_of(begin + k); }, verts.data());  // all inside
     std::optional<ProcessedDraw<A>> d;
     process(mode, verts, {lighting_.material}, 0, &d);
     if (begin + n < count) {
       ++streamed_chunks_;
       draw_sink_(*d);
+      recycle(*d);
     } else {
       *out = std::move(d);
     }
@@ -697,11 +751,8 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
     return draw_streamed(mode, std::size_t(count), chunk, [&](std::size_t k) { return first + int(k); }, out);
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
-    if (!fetch(first + k, &verts[k])) return GLError::NoError;
-    verts[k].material = 0;
-    verts[k].stream_index = next_stream_index_++;
-  }
+  if (fetch_all(verts.size(), [&](std::size_t k) { return first + int(k); }, verts.data()) < verts.size())
+    return GLError::NoError;
   process(mode, verts, {lighting_.material}, 0, out);
   return GLError::NoError;
 }
@@ -726,15 +777,7 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
     return draw_streamed(mode, std::size_t(count), chunk, index_of, out);
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
-  for (int k = 0; k < count; ++k) {
-    const std::byte* p = indices + k * isz;
-    const uint32_t idx = type == GL_UNSIGNED_BYTE    ? read_scalar<uint8_t>(p)
-                         : type == GL_UNSIGNED_SHORT ? read_scalar<uint16_t>(p)
-                                                     : read_scalar<uint32_t>(p);
-    if (!fetch(static_cast<int>(idx), &verts[k])) return GLError::NoError;
-    verts[k].material = 0;
-    verts[k].stream_index = next_stream_index_++;
-  }
+  if (fetch_all(verts.size(), index_of, verts.data()) < verts.size()) return GLError::NoError;
   process(mode, verts, {lighting_.material}, 0, out);
   return GLError::NoError;
 }
@@ -782,22 +825,31 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   d.key = derived.key;
 
   const std::size_t n = verts.size();
-  std::vector<lighting::LightingInput<T>> in(n);
+  // The buffers of an earlier draw where there is one (recycle): each stage rewrites every
+  // element, so resizing them costs nothing when the sizes repeat, as streamed chunks' do.
+  std::vector<lighting::LightingInput<T>> in = std::move(spare_inputs_);
+  d.lit = std::move(spare_.lit);
+  d.clip = std::move(spare_.clip);
+  d.stream_index = std::move(spare_.stream_index);
+  in.resize(n);
+  d.lit.resize(n);
+  d.clip.resize(n);
+  d.stream_index.resize(n);
   parallel_for(n, kVerticesPerThread, false, [&](std::size_t begin, std::size_t end) {
     for (std::size_t i = begin; i < end; ++i) {
       in[i].position = verts[i].position;
       in[i].normal = verts[i].normal;
       in[i].color = verts[i].color;
       in[i].material = verts[i].material;
+      d.stream_index[i] = verts[i].stream_index;
     }
   });
-  d.lit.resize(n);
   lighting::light_vertices<A>(derived, in, materials, d.lit);
   if (keep_lighting_inputs_)
     d.lighting_inputs = std::make_shared<const DrawLightingInputs<A>>(DrawLightingInputs<A>{derived, std::move(in), materials});
+  else
+    spare_inputs_ = std::move(in);
 
-  d.clip.resize(n);
-  d.stream_index.resize(n);
   if constexpr (A == Arithmetic::Float) {
     // The program's hpos: DP4 with the rows of the MVP matrix Mesa builds at validation
     // (_math_matrix_mul_matrix(projection, modelview), matmul34 when both are affine).
@@ -811,7 +863,6 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
         d.clip[i] = transform_point(projection_.top().m(), transform_point(mv.eye_from_object, verts[i].position));
     });
   }
-  for (std::size_t i = 0; i < n; ++i) d.stream_index[i] = verts[i].stream_index;
   *out = std::move(d);
 }
 

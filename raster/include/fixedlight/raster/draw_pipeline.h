@@ -63,6 +63,11 @@ Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bo
 template <Arithmetic A>
 std::vector<PostVertex<Scalar<A>>> post_vertices(const ProcessedDraw<A>& d, int framebuffer_height,
                                                  bool clamp_colors, bool fused_viewport = false);
+// The same into `out`, resized to the draw and every field rewritten: a caller that keeps `out`
+// from draw to draw allocates and initialises it once, not per draw.
+template <Arithmetic A>
+void post_vertices_into(const ProcessedDraw<A>& d, int framebuffer_height, bool clamp_colors, bool fused_viewport,
+                        std::vector<PostVertex<Scalar<A>>>& out);
 
 // Splits a GL primitive of `count` vertices into points, lines and triangles in the order and
 // with the vertex order Mesa's decomposition uses with the last-vertex provoking convention.

@@ -113,6 +113,13 @@ class Machine {
     stream_batches_ = batches;
   }
   uint64_t streamed_chunks() const { return streamed_chunks_; }
+  // Hands a finished draw's buffers back, for the next draw to fill without allocating them
+  // again (every element is rewritten, so nothing of `d` shows through).
+  void recycle(ProcessedDraw<A>& d) {
+    if (d.clip.capacity() > spare_.clip.capacity()) spare_.clip = std::move(d.clip);
+    if (d.lit.capacity() > spare_.lit.capacity()) spare_.lit = std::move(d.lit);
+    if (d.stream_index.capacity() > spare_.stream_index.capacity()) spare_.stream_index = std::move(d.stream_index);
+  }
   void set_fast_lighting(bool on, unsigned threads = 0) {
     fast_lighting_ = on;
     lighting_threads_ = threads;
@@ -216,7 +223,12 @@ class Machine {
   GLError set_pointer(ClientArray& a, int size, uint32_t type, int stride, const std::byte* data,
                       std::size_t bytes, bool type_legal, bool size_legal, bool normalized);
   // Fetches array element i into a pending vertex; false when out of the bound data.
-  bool fetch(int i, PendingVertex* v);
+  bool fetch(int i, PendingVertex* v) const;
+  // Fetches the elements index_of(0..count) into out[0..count) over threads, numbering them in
+  // the stream in order. Returns count, or the position of the first element outside the arrays
+  // (the draw is then cancelled, with the elements before it numbered, as a serial fetch would).
+  template <class IndexOf>
+  std::size_t fetch_all(std::size_t count, const IndexOf& index_of, PendingVertex* out);
   void process(uint32_t mode, const std::vector<PendingVertex>& verts,
                const std::vector<lighting::MaterialPair>& materials,
                lighting::MaterialMask per_vertex_material, std::optional<ProcessedDraw<A>>* out);
@@ -248,6 +260,8 @@ class Machine {
   std::function<void(ProcessedDraw<A>&)> draw_sink_;
   uint32_t stream_batches_ = 0;
   uint64_t streamed_chunks_ = 0;  // chunks handed to the sink
+  ProcessedDraw<A> spare_;        // buffers of a finished draw (recycle), refilled by the next
+  std::vector<lighting::LightingInput<T>> spare_inputs_;
   std::size_t stream_chunk(uint32_t mode) const;
   template <class IndexOf>
   GLError draw_streamed(uint32_t mode, std::size_t count, std::size_t chunk, const IndexOf& index_of,

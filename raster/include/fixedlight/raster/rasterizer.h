@@ -68,6 +68,7 @@ class Rasterizer {
 
   Framebuffer fb_;
   bool fma_;
+  std::vector<PostVertex<T>> post_;  // the current draw's vertices, kept from draw to draw
   uint32_t variations_ = 0;
 };
 
