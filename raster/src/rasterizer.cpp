@@ -635,8 +635,15 @@ void Rasterizer<A>::point(const RasterState& r, const PostVertex<T>& v) {
 template <Arithmetic A>
 void Rasterizer<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   const DenormalsAreZero fp_env(A == Arithmetic::Float);  // the draw module and llvmpipe setup run FTZ/DAZ
+  // GL 2.1 2.14.1 and 3.5.1: with both faces culled no polygon is rasterized, whatever its polygon
+  // mode. Every path below would cull each triangle (draw_pipe_cull, or llvmpipe's setup); skipping
+  // the draw gives the same pixels without computing its window coordinates.
+  const bool polygons = d.mode == GL_TRIANGLES || d.mode == GL_TRIANGLE_STRIP || d.mode == GL_TRIANGLE_FAN ||
+                        d.mode == GL_QUADS || d.mode == GL_QUAD_STRIP || d.mode == GL_POLYGON;
+  if (polygons && d.raster.cull && d.raster.cull_face == GL_FRONT_AND_BACK) return;
   // Original vertices: clamped colours, llvmpipe's fused viewport transform.
-  std::vector<PostVertex<T>> verts = post_vertices<A>(d, fb_.height, /*clamp_colors=*/true, fma_);
+  post_vertices_into<A>(d, fb_.height, /*clamp_colors=*/true, fma_, post_);
+  std::vector<PostVertex<T>>& verts = post_;
   const uint32_t n = static_cast<uint32_t>(verts.size());
   // Independent primitives go through the draw module in batches of whole primitives of at most
   // kBatchVertices vertices; each batch decides on its own whether it needs the clipper.
