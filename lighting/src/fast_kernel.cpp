@@ -229,13 +229,15 @@ void light_batch(const DerivedLighting<float>& d, const LightingInput<float>* in
   for (int li = 0; li < key.enabled_lights; ++li) {
     const DerivedLight<float>& L = d.lights[li];
     V3 vp;
-    V dist_sq{}, dist_rsq{};
+    V dist_sq{}, dist{}, dist_rsq{};
     if (L.key.directional) {
       vp = splat3(L.direction);
     } else {
       const V3 diff = sub3(splat3(L.position.xyz()), eye_v);
       dist_sq = dot<kGallivm>(diff, diff);
-      dist_rsq = rsq(dist_sq);
+      // rsq is 1 / sqrt; the attenuation's distance is the same correctly rounded sqrt, taken once.
+      dist = _mm256_sqrt_ps(dist_sq);
+      dist_rsq = div(splat(1.0f), dist);
       vp = scale3(diff, dist_rsq);
     }
     bool has_att = false;
@@ -247,7 +249,7 @@ void light_batch(const DerivedLighting<float>& d, const LightingInput<float>* in
       has_att = true;
     }
     if (L.key.attenuated && !L.key.directional) {
-      const V d1 = _mm256_sqrt_ps(dist_sq);
+      const V d1 = dist;
       const V3 dvec{mul(dist_rsq, d1), d1, kGallivm ? fabs(dist_sq) : mul(d1, d1)};
       const V denom_inv = rcp(dot<kGallivm>(splat3(L.attenuation), dvec));
       att = has_att ? mul(denom_inv, att) : denom_inv;
