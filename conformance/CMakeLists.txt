@@ -16,9 +16,11 @@ file(GLOB conformance_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/
 if(conformance_tests)
   fl_add_tests(conformance_tests fl_conformance ${conformance_tests})
   add_dependencies(conformance_tests fl-reference)
+  target_link_libraries(conformance_tests PRIVATE PkgConfig::OSMESA)  # the GL error table test's in-process Mesa
   target_compile_definitions(conformance_tests PRIVATE
     FL_CORPUS_DIR="${CMAKE_SOURCE_DIR}/scenes/corpus"
-    FL_TEST_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/scenes")
+    FL_TEST_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/scenes"
+    FL_STRESS_DIR="${CMAKE_SOURCE_DIR}/scenes/stress")
 endif()
 
 # The known reference defects, compiled in from their one data file.

@@ -21,6 +21,7 @@
 #include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/runner.h"
+#include "fixedlight/conformance/stress.h"
 #include "fixedlight/lighting/derive.h"
 #include "fixedlight/scenes/parser.h"
 
@@ -268,6 +269,43 @@ int run_bench(const BenchArgs& a) {
   return kExitOk;
 }
 
+struct StressArgs {
+  uint64_t seed = 1;
+  int cases = 1000;
+  double seconds = 0.0;
+  int osmesa_every = 50;
+  std::string json, out;
+};
+
+int run_stress(const StressArgs& a) {
+  fc::StressOptions o;
+  o.seed = a.seed;
+  o.cases = a.cases;
+  o.seconds = a.seconds;
+  o.osmesa_every = a.osmesa_every;
+  o.out_dir = a.out;
+  const bool terminal = isatty(STDERR_FILENO) != 0;
+  fc::StressReport r;
+  try {
+    r = fc::run_stress(o, [&](int done, const fc::StressReport& so_far) {
+      if (terminal && (done % 25 == 0 || done == a.cases))
+        std::cerr << fmt::format("\r\033[Kstress: {} cases, {} failures", done, so_far.failures.size()) << std::flush;
+    });
+  } catch (const std::exception& e) {
+    std::cerr << (terminal ? "\n" : "") << "fixedlight stress: " << e.what() << "\n";
+    return kExitFail;
+  }
+  if (terminal) std::cerr << "\r\033[K";
+  fc::print_stress(std::cout, r);
+  try {
+    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::stress_json(r).dump(2) + "\n");
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight stress: " << e.what() << "\n";
+    return kExitFail;
+  }
+  return r.ok() ? kExitOk : kExitFail;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -337,6 +375,19 @@ int main(int argc, char** argv) {
   bench->add_option("--scenes-dir", bench_args.work, "Where to write the built-in scenes (default bench-scenes)");
   bench->add_flag("--no-errors", bench_args.no_errors, "Time only: skip the error measurement runs");
 
+  StressArgs stress_args;
+  CLI::App* stress = app.add_subcommand(
+      "stress", "Random lighting states with extremes through the spec, float and fast modes (and a sample through OSMesa): check the invariants");
+  stress->add_option("--seed", stress_args.seed, "Seed (default 1): the same seed gives the same cases");
+  stress->add_option("--cases", stress_args.cases, "Cases to run (default 1000)")->check(CLI::Range(1, 100000000));
+  stress->add_option("--seconds", stress_args.seconds, "Stop after this many seconds (default: no limit)")
+      ->check(CLI::Range(0.0, 1e7));
+  stress->add_option("--osmesa-every", stress_args.osmesa_every,
+                     "Also compare every N-th case with OSMesa softpipe (default 50; 0: never)")
+      ->check(CLI::Range(0, 100000000));
+  stress->add_option("--json", stress_args.json, "Write the figures and failures as JSON to this file");
+  stress->add_option("--out", stress_args.out, "Write each failing case as a scene file into this folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -348,5 +399,6 @@ int main(int argc, char** argv) {
   conform_out.report = report;
   if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
   if (bench->parsed()) return run_bench(bench_args);
+  if (stress->parsed()) return run_stress(stress_args);
   return kExitBadInput;
 }

@@ -380,8 +380,10 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
     if (L.key.spot) {
       const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
       lt.spot_factor = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
+      lt.spot_edge_margin = c - L.cos_cutoff;
     }
-    lt.n_dot_vp = std::max(dot(n, vp), 0.0);
+    lt.n_dot_vp_signed = dot(n, vp);
+    lt.n_dot_vp = std::max(lt.n_dot_vp_signed, 0.0);
     // h = VP_pli + VP_e, VP_e = (0, 0, 1) or the unit vector from V to the eye.
     // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0; otherwise there is no specular term at
     // all, and the half vector (which may then be the zero vector) is not needed.

@@ -98,6 +98,19 @@ inline constexpr Bound kDepthMaxSteps{
     "largest depth difference from llvmpipe (24-bit steps)", 1.0,
     "a window z an ulp apart may round to the neighbouring depth step"};
 
+// ---- numerical stress (fixedlight stress): engine float mode against the spec mode ----------
+
+// A lit colour is a sum of terms, each a product of a few correctly rounded operations, some
+// raised to a power up to 128 (shininess, spot exponent): its float error is bounded by a small
+// multiple of float epsilon times the term scale S = sum over terms of |term| x (1 + exponents
+// it is raised by). The bound holds where the equation is well-conditioned (stress.h); near a
+// discontinuity (a spot cone's edge, n.VP = 0) or with inputs at float's limits the error is
+// measured and reported, not bounded.
+inline constexpr Bound kStressScaledUlps{
+    "vertex colour, float mode vs spec mode, in float epsilons of the term scale", 16.0,
+    "a sum of up to 8 lights' terms of ~10 rounded operations each, the exponents' amplification "
+    "counted in the scale"};
+
 // How many ulps apart two floats are (0 for equal values, including +0/-0); NaN counts as huge.
 double ulp_distance(float a, float b);
 

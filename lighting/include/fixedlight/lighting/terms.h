@@ -17,6 +17,10 @@ struct LightTerms {
   double attenuation = 1.0;     // 1 / (c + l d + q d^2); 1 for a directional light
   double spot_factor = 1.0;     // (max(-VP.s, 0))^exponent inside the cone, 0 outside, 1 without spot
   double n_dot_vp = 0.0;        // max(n . VP, 0)
+  // The equation's two discontinuities, as signed margins: n . VP (the specular term exists
+  // only above 0) and the spot's c - cos(cutoff) (the vertex is in the cone at and above 0).
+  double n_dot_vp_signed = 0.0;
+  double spot_edge_margin = 1.0;
   double n_dot_h = 0.0;         // max(n . h, 0), when n . VP > 0
   double specular_factor = 0.0; // f_i (n . h)^shininess
   double distance = 0.0;        // |VP| before normalising; 0 for a directional light
