@@ -123,8 +123,7 @@ Vec4<T> scene_color(const LightModel& model, const Material& m) {
 }
 
 Vec3d normalize_exact(const Vec3d& v) {
-  const double len = length(v);
-  return len > 0.0 ? v * (1.0 / len) : v;
+  return length_scaled(v) > 0.0 ? unit_scaled(v) : v;  // vecmath.h: no overflow in the squares
 }
 
 // Inverse of the upper-left 3x3 of m, as rows of its transpose (the normal matrix rows).

@@ -310,10 +310,8 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
 // ------------------------------------------------------------------------------------------
 // Spec mode: GL 2.1 section 2.14.1 as written, in double precision.
 
-Vec3d unit(const Vec3d& v) {
-  const double len = length(v);
-  return v * (1.0 / len);
-}
+// Better conditioned than v * (1 / sqrt(v.v)) at the extremes, identical elsewhere (vecmath.h).
+Vec3d unit(const Vec3d& v) { return unit_scaled(v); }
 
 Vec3d rgb(const Vec4f& c) { return {double(c.x), double(c.y), double(c.z)}; }
 
@@ -367,8 +365,8 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
       vp = L.direction;
     } else if (v_finite) {
       const Vec3d diff = L.position.xyz() - v3;
-      lt.distance = length(diff);
-      vp = diff * (1.0 / lt.distance);
+      lt.distance = length_scaled(diff);
+      vp = unit_scaled(diff);
     } else {
       vp = unit(-V.xyz());  // V at infinity: the vector to the light points away from it
       lt.distance = INFINITY;
@@ -381,6 +379,7 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
       const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
       lt.spot_factor = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
       lt.spot_edge_margin = c - L.cos_cutoff;
+      lt.spot_cos = c;
     }
     lt.n_dot_vp_signed = dot(n, vp);
     lt.n_dot_vp = std::max(lt.n_dot_vp_signed, 0.0);
@@ -389,6 +388,7 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
     // all, and the half vector (which may then be the zero vector) is not needed.
     if (lt.n_dot_vp != 0.0) {
       const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+      lt.half_length = length_scaled(vp + ve);
       const Vec3d h = unit(vp + ve);
       lt.n_dot_h = std::max(dot(n, h), 0.0);
       lt.specular_factor = std::pow(lt.n_dot_h, double(m.shininess));

@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <random>
 #include <vector>
 
 #include "fixedlight/lighting/derive.h"
@@ -321,4 +322,29 @@ TEST_CASE("lighting disabled passes the current colour through", "[lighting][ter
   Probe p;
   p.color = {0.1f, 0.2f, 0.3f, 0.4f};
   expect_front(s, p, {0.1f, 0.2f, 0.3f, 0.4f});
+}
+
+TEST_CASE("spec mode's scaled length and unit vector: the plain formulas' bits where those are finite, finite where they overflow",
+          "[lighting][spec]") {
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_int_distribution<int> ex(-150, 150);
+  for (int i = 0; i < 100000; ++i) {
+    const double s = std::ldexp(1.0, ex(rng));
+    const fl::Vec3d v{u(rng) * s, u(rng) * s, u(rng) * s};
+    const double plain = fl::length(v);
+    REQUIRE(fl::length_scaled(v) == plain);
+    const fl::Vec3d p = v * (1.0 / plain), q = fl::unit_scaled(v);
+    REQUIRE((p.x == q.x && p.y == q.y && p.z == q.z));
+  }
+  // Where the plain formulas overflow or underflow in the squares, the scaled ones stay exact.
+  for (double s : {1e200, 1e300, 1e-200, 1e-310}) {
+    const fl::Vec3d v{3.0 * s, 4.0 * s, 0.0};
+    CHECK(fl::length_scaled(v) == Approx(5.0 * s).epsilon(1e-15));
+    const fl::Vec3d n = fl::unit_scaled(v);
+    CHECK(n.x == Approx(0.6).epsilon(1e-15));
+    CHECK(n.y == Approx(0.8).epsilon(1e-15));
+    if (s > 1.0) CHECK(std::isinf(fl::length(v)));  // the plain formula: the squares overflow
+    else CHECK(fl::length(v) == 0.0);                // or underflow to 0
+  }
 }

@@ -5,6 +5,7 @@
 #pragma once
 
 #include <array>
+#include <algorithm>
 #include <cmath>
 #include <ostream>
 
@@ -75,6 +76,28 @@ constexpr T dot(const Vec4<T>& a, const Vec4<T>& b) {
 template <class T>
 T length(const Vec3<T>& a) {
   return std::sqrt(dot(a, a));
+}
+
+// The spec mode's |a| and a/|a|, better conditioned than the plain formulas: the vector is first
+// scaled by the power of two that brings its largest component into [0.5, 1), which is exact, so
+// the squares neither overflow (components above ~1e154) nor underflow (below ~1e-154), and the
+// results are the plain formulas' to the last bit wherever those stay finite and normal.
+inline int scaling_exponent(const Vec3<double>& a) {
+  const double m = std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
+  int e = 0;
+  if (m > 0.0 && std::isfinite(m)) std::frexp(m, &e);
+  return e;
+}
+inline double length_scaled(const Vec3<double>& a) {
+  const int e = scaling_exponent(a);
+  const Vec3<double> s{std::ldexp(a.x, -e), std::ldexp(a.y, -e), std::ldexp(a.z, -e)};
+  return std::ldexp(std::sqrt(dot(s, s)), e);
+}
+inline Vec3<double> unit_scaled(const Vec3<double>& a) {
+  const int e = scaling_exponent(a);
+  const Vec3<double> s{std::ldexp(a.x, -e), std::ldexp(a.y, -e), std::ldexp(a.z, -e)};
+  const double r = 1.0 / std::sqrt(dot(s, s));
+  return {s.x * r, s.y * r, s.z * r};
 }
 
 // A 4x4 matrix stored column-major, as GL passes it to glLoadMatrix: m[col*4 + row].
