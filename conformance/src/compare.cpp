@@ -165,7 +165,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                         : "within tolerance";
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
-    c.reason = c.defect->id + " (not reproducible by the engine): " + problems.front();
+    // Some defects are the reference's single-precision arithmetic itself: the float mode,
+    // rounding as the reference does, then matches it and only the spec mode differs.
+    bool pixels_pass = c.engine_frames == c.reference_frames;
+    for (const PixelDiff& p : c.pixels) pixels_pass = pixels_pass && p.pass();
+    const bool float_matches = c.float_diff.pass() && !c.float_sums.out_of_tolerance && pixels_pass &&
+                               c.error_mismatches.empty();
+    c.reason = c.defect->id +
+               (float_matches ? " (the float mode, rounding as the reference does, matches it): "
+                              : " (not reproducible by the engine): ") +
+               problems.front();
   } else if (c.defect) {
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
