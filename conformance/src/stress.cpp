@@ -312,18 +312,34 @@ bool same_bits(const lighting::LitColor<float>& a, const lighting::LitColor<floa
   return true;
 }
 
-// The term scale of one channel: sum of |term| x (1 + the exponents it is raised by).
+// The term scale of one channel: a first-order model of how much float rounding can move it, in
+// units of float epsilon. Each term counts with its magnitude times the relative error factor of
+// its light's k = attenuation x spot factor (1 + e / c for a spot factor c^e, whose base c is a
+// dot product of unit vectors, accurate to an absolute epsilon); each dot product with the
+// normal adds the product of the norms, not its value (a dot product that cancels is accurate
+// only absolutely); and (n.h)^s adds the slope s (n.h)^(s-1) of that absolute error.
 double term_scale(const lighting::VertexTerms& t, const lighting::LightingState& state, int face, int channel,
-                  bool secondary) {
+                  bool secondary, double normal_length) {
   double s = 0.0;
   if (!secondary) s += std::fabs(t.emission[channel]) + std::fabs(t.scene_ambient[channel]);
-  const float shininess = state.material[std::size_t(face)].shininess;
+  const lighting::Material& m = state.material[std::size_t(face)];
+  const double shininess = double(m.shininess);
   for (int i = 0; i < t.lights; ++i) {
     const lighting::LightTerms& L = t.light[std::size_t(i)];
-    const double spot = 1.0 + (L.spot ? double(state.lights[std::size_t(L.light)].spot_exponent) : 0.0);
-    if (!secondary || !t.separate_specular)
-      s += (std::fabs(L.ambient[channel]) + std::fabs(L.diffuse[channel])) * spot;
-    if (secondary == t.separate_specular) s += std::fabs(L.specular[channel]) * (spot + double(shininess));
+    const lighting::Light& gl = state.lights[std::size_t(L.light)];
+    const double k = std::fabs(L.attenuation * L.spot_factor);
+    const double e = double(gl.spot_exponent);
+    const double r = 1.0 + (L.spot && L.spot_cos > 0.0 ? e / L.spot_cos : 0.0);
+    if (!secondary || !t.separate_specular) {
+      s += (std::fabs(L.ambient[channel]) + std::fabs(L.diffuse[channel])) * r;
+      s += std::fabs(double(gl.diffuse[channel]) * double(m.diffuse[channel])) * k * normal_length;
+    }
+    if (secondary == t.separate_specular) {
+      s += std::fabs(L.specular[channel]) * r;
+      if (L.n_dot_vp > 0.0 && shininess > 0.0 && L.n_dot_h > 0.0)
+        s += std::fabs(double(gl.specular[channel]) * double(m.specular[channel])) * k * shininess *
+             std::pow(L.n_dot_h, shininess - 1.0) * normal_length * 2.0;  // 2: h's own normalisation
+    }
   }
   return s;
 }
@@ -411,10 +427,13 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       if (!extreme && !finite_s) fail("finite", fmt::format("draw {} vertex {}: the spec mode's colour is not finite", k, i));
 
       // Conditioning: a vertex within 1e-5 of one of the equation's discontinuities (n.VP = 0,
-      // a spot cone's edge), where float and double may decide differently; or one whose exact
+      // a spot cone's edge), where float and double may decide differently; a half vector made
+      // from nearly opposite VP and VP_e (|VP + VP_e| < 1e-2), which cancellation makes
+      // inaccurate in float; a power below 1 of a small base; or one whose exact
       // colour a relative perturbation of 1e-6 of the input moves by more than 1e-3 of its scale.
       const lighting::LightingInput<double>& vin = in_s.vertices[i];
       bool near_edge = false;
+      const float shininess[2] = {state.material[0].shininess, state.material[1].shininess};
       bool beyond_float = false;  // a factor of a term float cannot hold: pow overflows, Inf x 0 is NaN
       for (int face = 0; face < 2; ++face) {
         const lighting::VertexTerms t = lighting::vertex_terms(in_s.derived, in_s.materials, vin, face);
@@ -424,7 +443,15 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
             beyond_float = beyond_float || !(std::fabs(factor) < double(FLT_MAX) / 16.0);
         for (int l = 0; l < t.lights; ++l)
           near_edge = near_edge || std::fabs(t.light[std::size_t(l)].n_dot_vp_signed) < 1e-5 ||
-                      (t.light[std::size_t(l)].spot && std::fabs(t.light[std::size_t(l)].spot_edge_margin) < 1e-5);
+                      (t.light[std::size_t(l)].spot && std::fabs(t.light[std::size_t(l)].spot_edge_margin) < 1e-5) ||
+                      t.light[std::size_t(l)].half_length < 1e-2 ||
+                      // x^e with 0 < e < 1 near x = 0: its slope e x^(e-1) is unbounded, so the
+                      // rounding of a dot product that cancels to a small x is amplified.
+                      (t.light[std::size_t(l)].n_dot_vp > 0.0 && t.light[std::size_t(l)].n_dot_h < 1e-2 &&
+                       shininess[std::size_t(face)] > 0.0f && shininess[std::size_t(face)] < 1.0f) ||
+                      (t.light[std::size_t(l)].spot && t.light[std::size_t(l)].spot_cos < 1e-2 &&
+                       state.lights[std::size_t(t.light[std::size_t(l)].light)].spot_exponent > 0.0f &&
+                       state.lights[std::size_t(t.light[std::size_t(l)].light)].spot_exponent < 1.0f);
       }
       std::vector<lighting::LightingInput<double>> nudged(2, vin);
       for (int c = 0; c < 3; ++c) {
@@ -436,6 +463,13 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       std::vector<lighting::LitColor<double>> moved(2);
       lighting::light_vertices<Arithmetic::Spec>(in_s.derived, nudged, in_s.materials, moved);
 
+      // The normal the equation sees: unit under GL_NORMALIZE, else as transformed (and rescaled).
+      double normal_length = 1.0;
+      if (!state.normalize) {
+        const auto& nr = in_s.derived.normal_rows;
+        const Vec3d n{dot(vin.normal, nr[0]), dot(vin.normal, nr[1]), dot(vin.normal, nr[2])};
+        normal_length = length(n) * (state.rescale_normal ? std::fabs(in_s.derived.normal_scale) : 1.0);
+      }
       const int faces = state.model.two_side ? 2 : 1;
       for (int face = 0; face < faces; ++face) {
         const lighting::VertexTerms terms = lighting::vertex_terms(in_s.derived, in_s.materials, vin, face);
@@ -447,7 +481,7 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
             // Colours end clamped to [0, 1] and quantised far more coarsely than float epsilon:
             // the scale has a floor of 1/1024 so that a term the exact equation gates off (scale
             // 0) is measured against a colour's range, not against nothing.
-            const double scale = std::max(term_scale(terms, state, face, ch, secondary), 1.0 / 1024.0);
+            const double scale = std::max(term_scale(terms, state, face, ch, secondary, normal_length), 1.0 / 1024.0);
             bool ill = near_edge;
             for (const auto& m : moved) {
               const double mv = secondary ? m.secondary[face][ch] : m.primary[face][ch];
@@ -581,7 +615,14 @@ StressReport run_stress(const StressOptions& options, const std::function<void(i
         r.failures.push_back({i, "osmesa", "the reference run failed: " + cmp.reason, {}});
       else if (cmp.float_diff.vertices > 0)
         r.osmesa_max_difference = std::max(r.osmesa_max_difference, figures(cmp).max_vertex_error);
-      if (cmp.verdict == Verdict::Fail && !c.extreme)
+      // Against softpipe the float mode is exact (tolerance.h kColorUlpsSoftpipe) except where
+      // the reference departs from the spec: a known defect the case triggers (a vertex exactly
+      // on a cone's edge is spot-cone-edge-strict), or input at float's limits. The spec mode's
+      // own distance from the reference is the bound above, not this check.
+      const bool float_exact = cmp.float_diff.pass() && cmp.float_sums.out_of_tolerance == 0;
+      const bool on_edge = std::find(c.features.begin(), c.features.end(), "vertex on the spot cone's edge") != c.features.end();
+      if (!float_exact && (c.extreme || !c.known_defect.empty() || on_edge)) ++r.osmesa_explained;
+      else if (!float_exact)
         r.failures.push_back({i, "osmesa", "float mode vs softpipe: " + cmp.reason, {}});
       std::filesystem::remove(file);
     }
@@ -640,9 +681,9 @@ void print_stress(std::ostream& os, const StressReport& r) {
                     r.defect.max, histogram_line(r.defect));
   os << fmt::format("  non-finite unclamped colours: float {}, spec {} (all clamped colours finite and in [0, 1])\n",
                     r.nonfinite_float, r.nonfinite_spec);
-  os << fmt::format("  fast kernel draws {}, monotonicity checks {}, OSMesa softpipe cases {} (largest float-mode "
-                    "difference {:.3g})\n",
-                    r.fast_kernel_draws, r.monotonic_checks, r.osmesa_cases, r.osmesa_max_difference);
+  os << fmt::format("  fast kernel draws {}, monotonicity checks {}, OSMesa softpipe cases {} (float mode exact "
+                    "in all but {} explained by a known defect or extreme input; largest difference {:.3g})\n",
+                    r.fast_kernel_draws, r.monotonic_checks, r.osmesa_cases, r.osmesa_explained, r.osmesa_max_difference);
   if (r.failures.empty()) {
     os << "  every invariant held\n";
     return;
@@ -673,6 +714,7 @@ nlohmann::json stress_json(const StressReport& r) {
           {"monotonic_checks", r.monotonic_checks},
           {"osmesa_cases", r.osmesa_cases},
           {"osmesa_max_difference", r.osmesa_max_difference},
+          {"osmesa_explained_differences", r.osmesa_explained},
           {"failures", failures}};
 }
 

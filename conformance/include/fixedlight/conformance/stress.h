@@ -63,7 +63,7 @@ struct StressFailure {
 
 struct StressReport {
   uint64_t seed = 0;
-  int cases = 0, extreme_cases = 0, osmesa_cases = 0;
+  int cases = 0, extreme_cases = 0, osmesa_cases = 0, osmesa_explained = 0;
   uint64_t vertices = 0, ill_conditioned_vertices = 0, fast_kernel_draws = 0, monotonic_checks = 0;
   uint64_t nonfinite_float = 0, nonfinite_spec = 0;  // unclamped colours, any input
   StressHistogram well, ill, extreme, defect;  // float-mode errors: bounded; the others measured

@@ -21,6 +21,10 @@ struct LightTerms {
   // only above 0) and the spot's c - cos(cutoff) (the vertex is in the cone at and above 0).
   double n_dot_vp_signed = 0.0;
   double spot_edge_margin = 1.0;
+  double spot_cos = 1.0;        // c = -VP . s_dli itself
+  // |VP + VP_e| before normalising to h: near 0 (the light opposite the viewer) h is the
+  // normalised difference of nearly opposite vectors, and ill-conditioned.
+  double half_length = 2.0;
   double n_dot_h = 0.0;         // max(n . h, 0), when n . VP > 0
   double specular_factor = 0.0; // f_i (n . h)^shininess
   double distance = 0.0;        // |VP| before normalising; 0 for a directional light
