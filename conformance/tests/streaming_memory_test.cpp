@@ -86,6 +86,19 @@ TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuf
   options.keep_frames = true;
   options.errors = false;
 
+#if defined(__SANITIZE_ADDRESS__)
+  // Under AddressSanitizer freed memory waits in a quarantine and every block has red zones: the
+  // peak is the sanitizer's, not the engine's (tools/sanitize.sh still runs the draw).
+  const bool measure = false;
+#else
+  const bool measure = true;
+#endif
+  if (!measure) {
+    const auto run = fc::run_engine<Arithmetic::Float>(scene, options);
+    CHECK(run.lit_vertices == kVertices);
+    WARN("peak memory not measured under AddressSanitizer");
+    return;
+  }
   if (!reset_peak_resident()) {
     WARN("/proc/self/clear_refs is not writable here: peak memory not measured");
     return;
