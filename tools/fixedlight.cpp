@@ -53,7 +53,7 @@ bool write_image(const std::filesystem::path& out, const Image& frame) {
 }
 
 int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame,
-               bool llvmpipe_program) {
+               bool llvmpipe_program, double time_limit) {
   fl::scenes::Scene scene;
   try {
     scene = fl::scenes::load_scene(scene_path);
@@ -79,7 +79,14 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
     eo.llvmpipe_program = llvmpipe_program;
     eo.fast_lighting = true;  // bit-identical to the generic path (tests prove it), and faster
     eo.feedback = false;      // a picture needs no feedback stream
-    const fc::EngineRun<fl::Arithmetic::Float> run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
+    eo.time_limit_seconds = time_limit;
+    fc::EngineRun<fl::Arithmetic::Float> run;
+    try {
+      run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
+    } catch (const std::exception& e) {  // the time limit, a framebuffer too large for memory
+      std::cerr << "fixedlight render: " << e.what() << "\n";
+      return kExitFail;
+    }
     if (k >= static_cast<int>(run.frames.size())) {
       std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", scene_path, run.frames.size());
       return kExitFail;
@@ -91,6 +98,7 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   }
   fc::ReferenceOptions ro;
   ro.feedback = false;
+  ro.time_limit_seconds = time_limit;
   const fc::ReferenceRun run = fc::run_reference(scene_path, ro);
   if (run.status != fc::ReferenceRun::Status::Ok) {
     std::cerr << fmt::format("fixedlight render: {}: the reference {}: {}\n", scene_path, fc::status_name(run.status),
@@ -122,7 +130,13 @@ int run_compare(const std::string& scene_path, const std::string& driver, const 
     }
     o.variations |= bit;
   }
-  const fc::SceneComparison c = fc::compare_scene(scene_path, o);
+  fc::SceneComparison c;
+  try {
+    c = fc::compare_scene(scene_path, o);
+  } catch (const std::exception& e) {  // the engine's time limit, a framebuffer too large for memory
+    std::cerr << "fixedlight compare: " << e.what() << "\n";
+    return kExitFail;
+  }
   print_comparison(std::cout, c);
   if (!json_path.empty()) {
     try {
@@ -328,6 +342,8 @@ int main(int argc, char** argv) {
   render->add_option("--backend", backend, "Who renders: the engine (default) or Mesa's OSMesa")
       ->check(CLI::IsMember({"engine", "osmesa"}));
   render->add_option("--frame", frame, "Frame number, from 0 (default: the last)");
+  render->add_option("--time-limit", time_limit, "Seconds the rendering may take (default 120); nothing is written past it")
+      ->check(CLI::Range(0.001, 1e7));
   bool tgsi_program = false;
   render->add_flag("--softpipe-lighting", tgsi_program,
                    "Engine: light vertices as softpipe's tgsi_exec does (default: as llvmpipe's JIT, whose pixels the rasterizer reproduces)");
@@ -394,7 +410,7 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program);
+  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program, time_limit);
   if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations);
   conform_out.report = report;
   if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);

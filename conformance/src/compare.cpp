@@ -90,6 +90,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   eo.variations = options.variations;
   eo.deviations = options.deviations;
   eo.feedback_pass_vbo = true;  // fl32, fl64 and the defect's variation run are diffed as feedback
+  eo.time_limit_seconds = options.time_limit_seconds;  // each engine run, like the reference, stops past it
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   EngineOptions so = eo;  // the spec run keeps its draws' lighting inputs for the attribution
   so.keep_draws = so.keep_draws || options.attribute;

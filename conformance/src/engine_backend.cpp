@@ -1,6 +1,8 @@
 // Scene calls into the engine's GL machine.
 #include "fixedlight/conformance/engine_backend.h"
 
+#include <fmt/format.h>
+
 #include <GL/gl.h>
 
 #include "fixedlight/raster/raster_constants.h"
@@ -67,6 +69,14 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
       options.stream_batches);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
   if (options.rasterize) {
+    // Refused before allocating: the framebuffer, and a copy of it per kept frame at least once.
+    const std::size_t need = raster::Framebuffer::bytes_for(scene.window_width, scene.window_height) *
+                             (options.keep_frames ? 2 : 1);
+    if (need > raster::available_memory_bytes() / 2)
+      throw std::runtime_error(fmt::format("{}: the {}x{} window needs {} MiB of framebuffer, more than half of the {} MiB "
+                                           "of memory available",
+                                           scene.path, scene.window_width, scene.window_height, need >> 20,
+                                           raster::available_memory_bytes() >> 20));
     rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
     rasterizer_->set_variations(options.variations);
   }
@@ -499,6 +509,7 @@ EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options
   EngineRun<A> run;
   ReplayOptions ro;
   ro.errors = options.errors;
+  ro.time_limit_seconds = options.time_limit_seconds;
   run.log = replay(scene, backend, ro);
   run.frame_seconds = std::move(backend.frame_seconds());
   run.lit_vertices = backend.lit_vertices();

@@ -1,6 +1,10 @@
 // The replay loop shared by the engine and the OSMesa reference.
 #include "fixedlight/conformance/replay.h"
 
+#include <chrono>
+
+#include <fmt/format.h>
+
 #include <GL/gl.h>
 
 #include <cmath>
@@ -104,8 +108,13 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
   };
 
   end_frames_at(0);
+  const auto start = std::chrono::steady_clock::now();
   for (std::size_t i = 0; i < scene.calls.size(); ++i) {
     const Call& c = scene.calls[i];
+    if (options.time_limit_seconds > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options.time_limit_seconds)
+      throw TimeLimitExceeded(fmt::format("{}: stopped before this call: the scene ran past its time limit of {} s",
+                                          c.where.str(), options.time_limit_seconds));
     if (is_shape(c.fn)) {
       const scenes::ShapeMesh mesh = shape_for_call(c, &first_solid_teapot, &first_wire_teapot);
       if (!mesh.draws.empty() && !inside_begin) {

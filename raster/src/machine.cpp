@@ -10,6 +10,8 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstring>
 
 namespace fl::raster {
@@ -677,6 +679,32 @@ GLError Machine<A>::array_element(int i) {
   return GLError::NoError;
 }
 
+namespace {
+// The per-vertex buffers of a draw held whole, over every stage: the fetched vertex, the
+// lighting input, the lit colours, clip coordinates and stream number, the post-transform vertex
+// and its share of the primitives (sizes of the double-precision spec mode, the larger).
+constexpr std::size_t kBytesPerHeldVertex = 512;
+}  // namespace
+
+std::size_t available_memory_bytes() {
+  // MemAvailable: what the kernel can give without swapping (Linux 3.14 and later).
+  std::FILE* f = std::fopen("/proc/meminfo", "r");
+  if (!f) return SIZE_MAX;
+  char line[256];
+  std::size_t kib = SIZE_MAX;
+  while (std::fgets(line, sizeof line, f))
+    if (std::sscanf(line, "MemAvailable: %zu kB", &kib) == 1) break;
+  std::fclose(f);
+  return kib == SIZE_MAX ? SIZE_MAX : kib * 1024;
+}
+
+template <Arithmetic A>
+bool Machine<A>::held_draw_fits(std::size_t vertices) {
+  const std::size_t bytes = vertices * kBytesPerHeldVertex;
+  if (bytes < (std::size_t{256} << 20)) return true;  // small draws: no need to ask
+  return bytes < available_memory_bytes() / 2;  // half of it: the scene and the rest live there too
+}
+
 template <Arithmetic A>
 template <class IndexOf>
 std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, PendingVertex* out) {
@@ -750,6 +778,9 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (!vertex_array_.enabled) return GLError::NoError;
   if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
     return draw_streamed(mode, std::size_t(count), chunk, [&](std::size_t k) { return first + int(k); }, out);
+  // GL 2.1 2.5: GL_OUT_OF_MEMORY, refused before allocating (strips, fans, loops and polygons
+  // are held whole; independent primitives stream in bounded chunks above).
+  if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), [&](std::size_t k) { return first + int(k); }, verts.data()) < verts.size())
     return GLError::NoError;
@@ -776,6 +807,7 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   };
   if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
     return draw_streamed(mode, std::size_t(count), chunk, index_of, out);
+  if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;  // as in draw_arrays
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), index_of, verts.data()) < verts.size()) return GLError::NoError;
   process(mode, verts, {lighting_.material}, 0, out);

@@ -48,6 +48,7 @@ struct EngineOptions {
   // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
   // (FLUSH_VERTICES), which the render pass does not have. Off for runs whose pixels are compared.
   bool feedback_pass_vbo = false;
+  double time_limit_seconds = 0.0;  // run_engine throws TimeLimitExceeded past it (0: none)
 };
 
 template <Arithmetic A>

@@ -6,6 +6,8 @@
 // here, so the engine and OSMesa are fed the same stream by construction.
 #pragma once
 
+#include <stdexcept>
+
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -41,6 +43,13 @@ struct ReplayLog {
 struct ReplayOptions {
   bool markers = true;          // issue pass_through before each draw
   bool errors = true;           // ask the backend for its GL error after every call (benchmarks: no)
+  double time_limit_seconds = 0.0;  // stop with TimeLimitExceeded before a call past it (0: none)
+};
+
+// A replay stopped at its time limit: what() names the call it stopped before (file:line:column).
+class TimeLimitExceeded : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
 };
 
 // Replays the whole scene into the backend.

@@ -66,6 +66,10 @@ struct ClearRequest {
 
 // What the lighting stage of one draw read: its derived state and per-vertex inputs (kept only
 // when asked, for the report's per-term attribution).
+// The memory the kernel can give this process now without swapping (/proc/meminfo
+// MemAvailable), for refusing allocations that would exhaust it; SIZE_MAX when unknown.
+std::size_t available_memory_bytes();
+
 template <Arithmetic A>
 struct DrawLightingInputs {
   lighting::DerivedLighting<Scalar<A>> derived;
@@ -113,6 +117,10 @@ class Machine {
     stream_batches_ = batches;
   }
   uint64_t streamed_chunks() const { return streamed_chunks_; }
+  // Whether a draw of `vertices` held whole (not streamed) fits in the memory available now:
+  // every stage keeps a per-vertex copy. A draw that does not is GL_OUT_OF_MEMORY, refused before
+  // allocating.
+  static bool held_draw_fits(std::size_t vertices);
   // Hands a finished draw's buffers back, for the next draw to fill without allocating them
   // again (every element is rewritten, so nothing of `d` shows through).
   void recycle(ProcessedDraw<A>& d) {
@@ -224,6 +232,7 @@ class Machine {
                       std::size_t bytes, bool type_legal, bool size_legal, bool normalized);
   // Fetches array element i into a pending vertex; false when out of the bound data.
   bool fetch(int i, PendingVertex* v) const;
+
   // Fetches the elements index_of(0..count) into out[0..count) over threads, numbering them in
   // the stream in order. Returns count, or the position of the first element outside the arrays
   // (the draw is then cancelled, with the elements before it numbered, as a serial fetch would).

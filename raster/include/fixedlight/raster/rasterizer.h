@@ -23,6 +23,9 @@ struct Framebuffer {
   std::vector<uint8_t> background; // the RGBA8 value the last colour clear left (zero at first)
   Framebuffer() = default;
   Framebuffer(int w, int h, bool depth_buffer);
+  // What one framebuffer of this size holds, before allocating it.
+  static constexpr std::size_t kBytesPerPixel = 4 + 4 * sizeof(float) + 2 * sizeof(uint32_t) + 4;
+  static std::size_t bytes_for(int w, int h) { return std::size_t(w) * std::size_t(h) * kBytesPerPixel; }
   std::size_t index(int x, int y_down) const { return static_cast<std::size_t>(y_down) * width + x; }
 };
 

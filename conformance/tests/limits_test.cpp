@@ -1,0 +1,61 @@
+// Limits with clear errors: a scene past its time limit stops naming the call; a draw or a
+// window too large for the memory available is refused before allocating.
+#include <GL/gl.h>
+#include <sys/mman.h>
+
+#include <catch2/catch.hpp>
+
+#include <string>
+
+#include "fixedlight/conformance/engine_backend.h"
+#include "fixedlight/scenes/parser.h"
+
+namespace fc = fl::conformance;
+using fl::Arithmetic;
+
+TEST_CASE("a replay past its time limit stops with the file, line and column of the next call", "[conformance][limits]") {
+  std::string text = "glutInitWindowSize(256, 256);\nglEnable(GL_LIGHTING);\nglEnable(GL_LIGHT0);\n";
+  for (int i = 0; i < 400; ++i) text += "glutSolidSphere(0.5, 64, 64);\n";
+  const auto scene = fl::scenes::parse_scene(text, "slow.scn");
+  fc::EngineOptions o;
+  o.time_limit_seconds = 0.02;
+  try {
+    fc::run_engine<Arithmetic::Float>(scene, o);
+    FAIL("the replay did not stop");
+  } catch (const fc::TimeLimitExceeded& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("slow.scn:") && Catch::Contains("time limit of 0.02 s"));
+  }
+  o.time_limit_seconds = 0.0;  // no limit: the same scene runs to its end
+  CHECK(fc::run_engine<Arithmetic::Float>(scene, o).frames.size() == 1);
+}
+
+TEST_CASE("a draw held whole that would not fit in memory is GL_OUT_OF_MEMORY, before allocating", "[conformance][limits]") {
+  using Machine = fl::raster::Machine<Arithmetic::Float>;
+  CHECK(Machine::held_draw_fits(1000));
+  CHECK_FALSE(Machine::held_draw_fits(std::size_t{1} << 40));
+  // A triangle strip of 2^31 - 1 indices (strips are held whole), all 0, into a 3-vertex array:
+  // the index buffer is 2 GiB of untouched zero pages, so the test itself allocates nothing.
+  const std::size_t count = 0x7FFFFFFF;
+  void* indices = mmap(nullptr, count, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS | MAP_NORESERVE, -1, 0);
+  REQUIRE(indices != MAP_FAILED);
+  const float verts[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  Machine m(16, 16);
+  m.client_state(GL_VERTEX_ARRAY, true);
+  REQUIRE(m.vertex_pointer(3, GL_FLOAT, 0, reinterpret_cast<const std::byte*>(verts), sizeof verts) == fl::GLError::NoError);
+  std::optional<fl::raster::ProcessedDraw<Arithmetic::Float>> out;
+  CHECK(m.draw_elements(GL_TRIANGLE_STRIP, int(count), GL_UNSIGNED_BYTE, static_cast<const std::byte*>(indices), count,
+                        &out) == fl::GLError::OutOfMemory);
+  CHECK_FALSE(out.has_value());
+  munmap(indices, count);
+}
+
+TEST_CASE("a window whose framebuffer would not fit in memory is refused before allocating", "[conformance][limits]") {
+  const auto scene = fl::scenes::parse_scene("glutInitWindowSize(16384, 16384);\nglClear(GL_COLOR_BUFFER_BIT);\n", "huge.scn");
+  const std::size_t need = fl::raster::Framebuffer::bytes_for(16384, 16384) * 2;
+  if (need <= fl::raster::available_memory_bytes() / 2) {
+    WARN("this machine has the memory for a 16384x16384 framebuffer: the refusal is not exercised");
+    return;
+  }
+  CHECK_THROWS_WITH(fc::run_engine<Arithmetic::Float>(scene, {}),
+                    Catch::StartsWith("huge.scn: the 16384x16384 window needs") && Catch::Contains("MiB of memory available"));
+}
