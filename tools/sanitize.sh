@@ -7,7 +7,8 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/tools/setup.sh"
 build=${FIXEDLIGHT_SANITIZE_BUILD_DIR:-$root/build-sanitize}
 flags="-fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_C_FLAGS=$flags" \
+# -O1: quick to compile, and fast enough to run the suite under the sanitizers.
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=Debug "-DCMAKE_CXX_FLAGS=$flags -O1" "-DCMAKE_C_FLAGS=$flags -O1" \
   "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined" >/dev/null
 cmake --build "$build" -j"$(nproc)"
 # Mesa's own allocations that live until exit (its screen, LLVM's JIT) are not ours to report.
