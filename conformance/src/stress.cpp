@@ -406,6 +406,29 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       }
     }
 
+    // Thread count: every 50th case, the draw's vertices repeated past the kernel's threading
+    // threshold, lit by the fast kernel on one thread and on two, and by the generic path.
+    if (index % 50 == 0 && !in_f.vertices.empty() && lighting::uses_fast_kernel(dk.lighting_inputs->derived)) {
+      constexpr std::size_t kMany = 40000;  // above twice the fast kernel's 16384 per thread
+      std::vector<lighting::LightingInput<float>> many(kMany);
+      for (std::size_t i = 0; i < kMany; ++i) many[i] = in_f.vertices[i % in_f.vertices.size()];
+      std::vector<lighting::LitColor<float>> generic(kMany), one(kMany), two(kMany);
+      auto derived = in_f.derived;
+      lighting::light_vertices<Arithmetic::Float>(derived, many, in_f.materials, generic);
+      derived.fast = true;
+      derived.threads = 1;
+      lighting::light_vertices<Arithmetic::Float>(derived, many, in_f.materials, one);
+      derived.threads = 2;
+      lighting::light_vertices<Arithmetic::Float>(derived, many, in_f.materials, two);
+      ++report.thread_checks;
+      for (std::size_t i = 0; i < kMany; ++i)
+        if (!same_bits(one[i], two[i]) || !same_bits(one[i], generic[i])) {
+          fail("threads", fmt::format("draw {} vertex {}: the fast kernel on 1 and 2 threads and the generic path differ",
+                                      k, i % in_f.vertices.size()));
+          break;
+        }
+    }
+
     // The clamped colours the rasterizer receives: finite and in [0, 1], whatever the input.
     for (const auto& pv : raster::post_vertices<Arithmetic::Float>(df, scene.window_height, true)) {
       for (int f = 0; f < 2; ++f)
@@ -681,6 +704,7 @@ void print_stress(std::ostream& os, const StressReport& r) {
                     r.defect.max, histogram_line(r.defect));
   os << fmt::format("  non-finite unclamped colours: float {}, spec {} (all clamped colours finite and in [0, 1])\n",
                     r.nonfinite_float, r.nonfinite_spec);
+  os << fmt::format("  thread-count checks {} (40000 vertices on 1 and 2 threads)\n", r.thread_checks);
   os << fmt::format("  fast kernel draws {}, monotonicity checks {}, OSMesa softpipe cases {} (float mode exact "
                     "in all but {} explained by a known defect or extreme input; largest difference {:.3g})\n",
                     r.fast_kernel_draws, r.monotonic_checks, r.osmesa_cases, r.osmesa_explained, r.osmesa_max_difference);
@@ -712,6 +736,7 @@ nlohmann::json stress_json(const StressReport& r) {
           {"nonfinite_unclamped", {{"float", r.nonfinite_float}, {"spec", r.nonfinite_spec}}},
           {"fast_kernel_draws", r.fast_kernel_draws},
           {"monotonic_checks", r.monotonic_checks},
+          {"thread_checks", r.thread_checks},
           {"osmesa_cases", r.osmesa_cases},
           {"osmesa_max_difference", r.osmesa_max_difference},
           {"osmesa_explained_differences", r.osmesa_explained},

@@ -33,6 +33,7 @@ TEST_CASE("stress: 600 cases of seed 1 hold every invariant, OSMesa sampled", "[
   CHECK(r.extreme.bins[8] > 0);  // non-finite results from extreme input, clamped safely
   CHECK(r.fast_kernel_draws > 0);
   CHECK(r.monotonic_checks > 50);
+  CHECK(r.thread_checks > 5);
   CHECK(r.osmesa_cases == 10);
   CHECK(r.well.max <= fc::kStressScaledUlps.value);
   WARN("well-conditioned float error: max " << r.well.max << " epsilons of the term scale over " << r.well.count

@@ -3,7 +3,8 @@
 // mode and its fast kernel, and a sample through OSMesa. Invariants per case:
 //  - no crash, and every colour after GL's clamp is finite and in [0, 1], whatever the input;
 //  - a finite, well-formed case gives finite unclamped colours in the spec mode;
-//  - the float results do not depend on specialisation (fast kernel vs generic) or batch split;
+//  - the float results do not depend on specialisation (fast kernel vs generic), batch split or
+//    thread count (every 50th case, its vertices repeated past the kernel's threading threshold);
 //  - more light never gives less colour (a light added with non-negative colours);
 //  - the float error against the spec mode stays inside kStressScaledUlps where the equation is
 //    well-conditioned (tolerance.h); elsewhere it is measured into histograms.
@@ -64,7 +65,7 @@ struct StressFailure {
 struct StressReport {
   uint64_t seed = 0;
   int cases = 0, extreme_cases = 0, osmesa_cases = 0, osmesa_explained = 0;
-  uint64_t vertices = 0, ill_conditioned_vertices = 0, fast_kernel_draws = 0, monotonic_checks = 0;
+  uint64_t vertices = 0, ill_conditioned_vertices = 0, fast_kernel_draws = 0, monotonic_checks = 0, thread_checks = 0;
   uint64_t nonfinite_float = 0, nonfinite_spec = 0;  // unclamped colours, any input
   StressHistogram well, ill, extreme, defect;  // float-mode errors: bounded; the others measured
   double osmesa_max_difference = 0.0;                // float mode vs the reference, sampled cases
