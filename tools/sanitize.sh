@@ -17,4 +17,9 @@ printf 'leak:libOSMesa\nleak:libgallium\nleak:libLLVM\nleak:libglapi\nleak:swras
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1:detect_stack_use_after_return=1
 export LSAN_OPTIONS=suppressions=$suppressions
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-ctest --test-dir "$build" -j"$(nproc)" --output-on-failure --timeout 1800 "$@"
+# The freeglut fidelity test runs the real freeglut with GLX under Xvfb: the X and GL libraries
+# it loads are unloaded at exit, so what they keep until then shows as leaks in an unknown
+# module that no suppression can name. It runs with every other check on and leak detection off.
+ctest --test-dir "$build" -j"$(nproc)" --output-on-failure --timeout 1800 -E freeglut_fidelity "$@"
+ASAN_OPTIONS=${ASAN_OPTIONS/detect_leaks=1/detect_leaks=0} \
+  ctest --test-dir "$build" --output-on-failure --timeout 1800 -R freeglut_fidelity "$@"

@@ -59,7 +59,7 @@ class Reader {
     const uint64_t n = pod<uint64_t>();
     if (n > (b_.size() - pos_) / (sizeof(T) ? sizeof(T) : 1)) throw std::runtime_error("truncated reference result");
     std::vector<T> v(n);
-    std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));
+    if (n) std::memcpy(v.data(), b_.data() + pos_, n * sizeof(T));  // an empty vector's data() may be null
     pos_ += n * sizeof(T);
     return v;
   }
