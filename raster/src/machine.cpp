@@ -444,11 +444,15 @@ template <Arithmetic A>
 GLError Machine<A>::end(std::optional<ProcessedDraw<A>>* out) {
   if (!in_begin_end_) return GLError::InvalidOperation;
   in_begin_end_ = false;
-  process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  // A primitive of more vertices than the stages' per-vertex buffers can hold in the memory
+  // available: GL_OUT_OF_MEMORY (GL 2.1 2.5), refused before allocating them; nothing is drawn.
+  const bool fits = held_draw_fits(pending_.size());
+  if (fits) process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  const GLError error = fits ? GLError::NoError : GLError::OutOfMemory;
   // The material and the colour-tracked properties keep their last values after End.
   lighting_.material = pending_materials_.back();
   track_current_color();
-  return GLError::NoError;
+  return error;
 }
 
 template <Arithmetic A>
