@@ -34,10 +34,14 @@ ViewportTransform<Scalar<A>> viewport_transform(const RasterState& r, int frameb
   return vp;
 }
 
-template <class T>
-Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bool fused) {
+namespace {
+
+// The viewport transform itself, always inlined: into window_from_clip, and into post_range,
+// where post_range_fma's target makes each std::fma one instruction.
+template <class T, bool kFused>
+[[gnu::always_inline]] inline Vec4<T> window_of(const Vec4<T>& clip, const ViewportTransform<T>& vp) {
   const T oow = T(1) / clip.w;
-  if (fused) {
+  if constexpr (kFused) {
     // draw_llvm.c generate_viewport: fmuladd(x * (1/w), scale, translate).
     return {std::fma(clip.x * oow, vp.scale.x, vp.translate.x), std::fma(clip.y * oow, vp.scale.y, vp.translate.y),
             std::fma(clip.z * oow, vp.scale.z, vp.translate.z), oow};
@@ -45,6 +49,13 @@ Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bo
   // draw_cliptest_tmp.h / draw_pipe_clip.c interp: w = 1/w; x * w * scale + translate.
   return {clip.x * oow * vp.scale.x + vp.translate.x, clip.y * oow * vp.scale.y + vp.translate.y,
           clip.z * oow * vp.scale.z + vp.translate.z, oow};
+}
+
+}  // namespace
+
+template <class T>
+Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bool fused) {
+  return fused ? window_of<T, true>(clip, vp) : window_of<T, false>(clip, vp);
 }
 
 namespace {
@@ -141,19 +152,7 @@ template <Arithmetic A, bool kFused>
     PostVertex<T>& v = out[i];
     v.clip = d.clip[i];
     v.clipmask = clip_mask(v.clip);
-    v.window = {};
-    if (v.clipmask == 0) {
-      // window_from_clip, written out here so that it inlines (with one FMA instruction each in
-      // post_range_fma).
-      const Vec4<T>& c = v.clip;
-      const T oow = T(1) / c.w;
-      if constexpr (kFused)
-        v.window = {std::fma(c.x * oow, vp.scale.x, vp.translate.x), std::fma(c.y * oow, vp.scale.y, vp.translate.y),
-                    std::fma(c.z * oow, vp.scale.z, vp.translate.z), oow};
-      else
-        v.window = {c.x * oow * vp.scale.x + vp.translate.x, c.y * oow * vp.scale.y + vp.translate.y,
-                    c.z * oow * vp.scale.z + vp.translate.z, oow};
-    }
+    v.window = v.clipmask == 0 ? window_of<T, kFused>(v.clip, vp) : Vec4<T>{};
     for (int f = 0; f < 2; ++f) {
       v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
       v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
