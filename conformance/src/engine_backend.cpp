@@ -72,7 +72,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
     // Refused before allocating: the framebuffer, and a copy of it per kept frame at least once.
     const std::size_t need = raster::Framebuffer::bytes_for(scene.window_width, scene.window_height) *
                              (options.keep_frames ? 2 : 1);
-    if (need > raster::available_memory_bytes() / 2)
+    if (!raster::fits_in_memory(need))
       throw std::runtime_error(fmt::format("{}: the {}x{} window needs {} MiB of framebuffer, more than half of the {} MiB "
                                            "of memory available",
                                            scene.path, scene.window_width, scene.window_height, need >> 20,
@@ -122,9 +122,7 @@ bool accepts_appending(uint32_t mode, std::size_t count) {
   }
 }
 
-bool independent(uint32_t mode) {
-  return mode == GL_POINTS || mode == GL_LINES || mode == GL_TRIANGLES || mode == GL_QUADS;
-}
+bool independent(uint32_t mode) { return raster::independent_primitive_vertices(mode) != 0; }
 
 // vbo_try_prim_conversion: a 2-vertex line strip is a line, a 3-vertex strip or fan a triangle
 // (same vertices in the same order, so only merging sees the difference).

@@ -702,12 +702,19 @@ std::size_t available_memory_bytes() {
   return kib == SIZE_MAX ? SIZE_MAX : kib * 1024;
 }
 
+bool fits_in_memory(std::size_t bytes) {
+  if (bytes < (std::size_t{256} << 20)) return true;  // small: no need to ask the kernel
+  return bytes < available_memory_bytes() / 2;         // half of it: the scene and the rest live there too
+}
+
 template <Arithmetic A>
 bool Machine<A>::held_draw_fits(std::size_t vertices) {
-  const std::size_t bytes = vertices * kBytesPerHeldVertex;
-  if (bytes < (std::size_t{256} << 20)) return true;  // small draws: no need to ask
-  return bytes < available_memory_bytes() / 2;  // half of it: the scene and the rest live there too
+  return fits_in_memory(vertices * kBytesPerHeldVertex);
 }
+
+static_assert(independent_primitive_vertices(GL_POINTS) == 1 && independent_primitive_vertices(GL_LINES) == 2 &&
+              independent_primitive_vertices(GL_TRIANGLES) == 3 && independent_primitive_vertices(GL_QUADS) == 4 &&
+              independent_primitive_vertices(GL_TRIANGLE_STRIP) == 0);  // raster_constants.h spells the enums
 
 template <Arithmetic A>
 template <class IndexOf>
@@ -733,15 +740,9 @@ std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, Pe
 template <Arithmetic A>
 std::size_t Machine<A>::stream_chunk(uint32_t mode) const {
   if (!draw_sink_ || stream_batches_ == 0) return 0;
-  uint32_t per = 0;
-  switch (mode) {
-    case GL_POINTS: per = 1; break;
-    case GL_LINES: per = 2; break;
-    case GL_TRIANGLES: per = 3; break;
-    case GL_QUADS: per = 4; break;
-    default: return 0;  // strips, fans, loops and polygons share vertices across any split
-  }
-  return std::size_t(stream_batches_) * ((kBatchVertices / per) * per);  // the rasterizer's batch size
+  // Whole rasterizer batches; 0 for strips, fans, loops and polygons, which share vertices
+  // across any split.
+  return std::size_t(stream_batches_) * batch_vertices(mode);
 }
 
 template <Arithmetic A>

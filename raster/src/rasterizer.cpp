@@ -647,19 +647,11 @@ void Rasterizer<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   const uint32_t n = static_cast<uint32_t>(verts.size());
   // Independent primitives go through the draw module in batches of whole primitives of at most
   // kBatchVertices vertices; each batch decides on its own whether it needs the clipper.
-  uint32_t per = 0;
-  switch (d.mode) {
-    case GL_POINTS: per = 1; break;
-    case GL_LINES: per = 2; break;
-    case GL_TRIANGLES: per = 3; break;
-    case GL_QUADS: per = 4; break;
-    default: per = 0; break;  // strips, fans, loops, polygons: one batch (see draw_batch)
-  }
-  if (per == 0 || n <= kBatchVertices) {
+  const uint32_t step = batch_vertices(d.mode);  // 0: strips, fans, loops, polygons: one batch (see draw_batch)
+  if (step == 0 || n <= kBatchVertices) {
     draw_batch(d, path, verts, 0, n);
     return;
   }
-  const uint32_t step = (kBatchVertices / per) * per;
   for (uint32_t first = 0; first < n; first += step) draw_batch(d, path, verts, first, std::min(step, n - first));
 }
 

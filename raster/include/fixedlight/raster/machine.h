@@ -64,12 +64,15 @@ struct ClearRequest {
   double depth_value = 1.0;
 };
 
-// What the lighting stage of one draw read: its derived state and per-vertex inputs (kept only
-// when asked, for the report's per-term attribution).
 // The memory the kernel can give this process now without swapping (/proc/meminfo
 // MemAvailable), for refusing allocations that would exhaust it; SIZE_MAX when unknown.
 std::size_t available_memory_bytes();
+// Whether an allocation of `bytes` leaves the other half of that memory free (asked only for
+// allocations of 256 MiB and more): what every refusal before allocating checks.
+bool fits_in_memory(std::size_t bytes);
 
+// What the lighting stage of one draw read: its derived state and per-vertex inputs (kept only
+// when asked, for the report's per-term attribution).
 template <Arithmetic A>
 struct DrawLightingInputs {
   lighting::DerivedLighting<Scalar<A>> derived;

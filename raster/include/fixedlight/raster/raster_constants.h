@@ -39,6 +39,25 @@ inline constexpr float kMaxPointSize = 255.0f;
 // max_vertices); whether a batch holds a clipped vertex decides how llvmpipe splits quads.
 inline constexpr uint32_t kBatchVertices = 4096;
 
+// The vertices of one primitive of an independent-primitive mode (points 1, lines 2, triangles
+// 3, quads 4); 0 for strips, fans, loops and polygons, whose primitives share vertices.
+constexpr uint32_t independent_primitive_vertices(uint32_t mode) {
+  switch (mode) {
+    case 0x0000: return 1;  // GL_POINTS
+    case 0x0001: return 2;  // GL_LINES
+    case 0x0004: return 3;  // GL_TRIANGLES
+    case 0x0007: return 4;  // GL_QUADS
+    default: return 0;
+  }
+}
+
+// A batch of such a mode holds whole primitives: the most of them that fit in kBatchVertices;
+// 0 for the other modes, which the draw module takes as one batch.
+constexpr uint32_t batch_vertices(uint32_t mode) {
+  const uint32_t per = independent_primitive_vertices(mode);
+  return per ? (kBatchVertices / per) * per : 0;
+}
+
 // Whether llvmpipe's JIT fuses the viewport multiply-add here (it does when the CPU has FMA).
 bool reference_uses_fma();
 
