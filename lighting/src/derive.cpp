@@ -123,7 +123,8 @@ Vec4<T> scene_color(const LightModel& model, const Material& m) {
 }
 
 Vec3d normalize_exact(const Vec3d& v) {
-  return length_scaled(v) > 0.0 ? unit_scaled(v) : v;  // vecmath.h: no overflow in the squares
+  const Normalised n = normalised(v);  // vecmath.h: no overflow in the squares
+  return n.length > 0.0 ? n.unit : v;
 }
 
 // Inverse of the upper-left 3x3 of m, as rows of its transpose (the normal matrix rows).

@@ -311,7 +311,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
 // Spec mode: GL 2.1 section 2.14.1 as written, in double precision.
 
 // Better conditioned than v * (1 / sqrt(v.v)) at the extremes, identical elsewhere (vecmath.h).
-Vec3d unit(const Vec3d& v) { return unit_scaled(v); }
+Vec3d unit(const Vec3d& v) { return normalised(v).unit; }
 
 Vec3d rgb(const Vec4f& c) { return {double(c.x), double(c.y), double(c.z)}; }
 
@@ -365,8 +365,9 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
       vp = L.direction;
     } else if (v_finite) {
       const Vec3d diff = L.position.xyz() - v3;
-      lt.distance = length_scaled(diff);
-      vp = unit_scaled(diff);
+      const Normalised to_light = normalised(diff);
+      lt.distance = to_light.length;
+      vp = to_light.unit;
     } else {
       vp = unit(-V.xyz());  // V at infinity: the vector to the light points away from it
       lt.distance = INFINITY;
@@ -388,8 +389,9 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
     // all, and the half vector (which may then be the zero vector) is not needed.
     if (lt.n_dot_vp != 0.0) {
       const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
-      lt.half_length = length_scaled(vp + ve);
-      const Vec3d h = unit(vp + ve);
+      const Normalised half = normalised(vp + ve);
+      lt.half_length = half.length;
+      const Vec3d h = half.unit;
       lt.n_dot_h = std::max(dot(n, h), 0.0);
       lt.specular_factor = std::pow(lt.n_dot_h, double(m.shininess));
     }

@@ -333,15 +333,15 @@ TEST_CASE("spec mode's scaled length and unit vector: the plain formulas' bits w
     const double s = std::ldexp(1.0, ex(rng));
     const fl::Vec3d v{u(rng) * s, u(rng) * s, u(rng) * s};
     const double plain = fl::length(v);
-    REQUIRE(fl::length_scaled(v) == plain);
-    const fl::Vec3d p = v * (1.0 / plain), q = fl::unit_scaled(v);
+    REQUIRE(fl::normalised(v).length == plain);
+    const fl::Vec3d p = v * (1.0 / plain), q = fl::normalised(v).unit;
     REQUIRE((p.x == q.x && p.y == q.y && p.z == q.z));
   }
   // Where the plain formulas overflow or underflow in the squares, the scaled ones stay exact.
   for (double s : {1e200, 1e300, 1e-200, 1e-310}) {
     const fl::Vec3d v{3.0 * s, 4.0 * s, 0.0};
-    CHECK(fl::length_scaled(v) == Approx(5.0 * s).epsilon(1e-15));
-    const fl::Vec3d n = fl::unit_scaled(v);
+    CHECK(fl::normalised(v).length == Approx(5.0 * s).epsilon(1e-15));
+    const fl::Vec3d n = fl::normalised(v).unit;
     CHECK(n.x == Approx(0.6).epsilon(1e-15));
     CHECK(n.y == Approx(0.8).epsilon(1e-15));
     if (s > 1.0) CHECK(std::isinf(fl::length(v)));  // the plain formula: the squares overflow

@@ -81,23 +81,20 @@ T length(const Vec3<T>& a) {
 // The spec mode's |a| and a/|a|, better conditioned than the plain formulas: the vector is first
 // scaled by the power of two that brings its largest component into [0.5, 1), which is exact, so
 // the squares neither overflow (components above ~1e154) nor underflow (below ~1e-154), and the
-// results are the plain formulas' to the last bit wherever those stay finite and normal.
-inline int scaling_exponent(const Vec3<double>& a) {
+// results are the plain formulas' (sqrt(a.a) and a * (1 / sqrt(a.a))) to the last bit wherever
+// those stay finite and normal. One scaling and one square root serve both.
+struct Normalised {
+  double length;
+  Vec3<double> unit;
+};
+inline Normalised normalised(const Vec3<double>& a) {
   const double m = std::max({std::fabs(a.x), std::fabs(a.y), std::fabs(a.z)});
   int e = 0;
   if (m > 0.0 && std::isfinite(m)) std::frexp(m, &e);
-  return e;
-}
-inline double length_scaled(const Vec3<double>& a) {
-  const int e = scaling_exponent(a);
   const Vec3<double> s{std::ldexp(a.x, -e), std::ldexp(a.y, -e), std::ldexp(a.z, -e)};
-  return std::ldexp(std::sqrt(dot(s, s)), e);
-}
-inline Vec3<double> unit_scaled(const Vec3<double>& a) {
-  const int e = scaling_exponent(a);
-  const Vec3<double> s{std::ldexp(a.x, -e), std::ldexp(a.y, -e), std::ldexp(a.z, -e)};
-  const double r = 1.0 / std::sqrt(dot(s, s));
-  return {s.x * r, s.y * r, s.z * r};
+  const double root = std::sqrt(dot(s, s));
+  const double r = 1.0 / root;
+  return {std::ldexp(root, e), {s.x * r, s.y * r, s.z * r}};
 }
 
 // A 4x4 matrix stored column-major, as GL passes it to glLoadMatrix: m[col*4 + row].
