@@ -9,6 +9,7 @@
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <random>
 
 #include <fmt/format.h>
@@ -58,6 +59,9 @@ class Generator {
   std::mt19937_64 rng_;
 };
 
+// The feature name of a vertex placed on a spot cone's edge (the known defect spot-cone-edge-strict).
+constexpr const char* kOnConeEdge = "vertex on the spot cone's edge";
+
 const char* const kLightName[8] = {"GL_LIGHT0", "GL_LIGHT1", "GL_LIGHT2", "GL_LIGHT3",
                                    "GL_LIGHT4", "GL_LIGHT5", "GL_LIGHT6", "GL_LIGHT7"};
 
@@ -68,7 +72,7 @@ std::string StressCase::scene_text(const std::vector<std::size_t>& only, const s
                               extreme ? ", extreme" : "", known_defect.empty() ? "" : ", known defect " + known_defect,
                               features.empty() ? "" : ": ", fmt::join(features, ", "));
   s += "glutInitWindowSize(64, 64);\nglutInitDisplayMode(GLUT_RGBA | GLUT_SINGLE | GLUT_DEPTH);\n";
-  s += setup + extra_setup;
+  s += setup + extra_setup + modelview;
   s += "glBegin(GL_POINTS);\n";
   for (std::size_t i = 0; i < vertices.size(); ++i)
     if (only.empty() || std::find(only.begin(), only.end(), i) != only.end()) s += vertices[i] + "\n";
@@ -205,7 +209,7 @@ StressCase make_stress_case(uint64_t seed, int index) {
       if (identity && cutoff > 0.0f && cutoff < 90.0f && g.coin(0.5)) {
         // The target on the cone's edge: the angle between V - P and the spot direction is the
         // cutoff, to the last bit the float literals allow.
-        feature("vertex on the spot cone's edge", false);
+        feature(kOnConeEdge, false);
         const V3 u = unit({tp.x - pos.x, tp.y - pos.y, tp.z - pos.z});
         const V3 perp = unit(cross(u, g.direction()));
         const double a = double(cutoff) * M_PI / 180.0;
@@ -258,7 +262,7 @@ StressCase make_stress_case(uint64_t seed, int index) {
   if (g.coin(0.5)) s += "glEnable(GL_NORMALIZE);\n";
   else if (g.coin(0.3)) s += "glEnable(GL_RESCALE_NORMAL);\n";
   s += "glEnable(GL_LIGHTING);\n";
-  s += fmt::format("GLfloat mv[] = {{ {} }};\nglMatrixMode(GL_MODELVIEW);\nglLoadMatrixf(mv);\n",
+  c.modelview = fmt::format("GLfloat mv[] = {{ {} }};\nglMatrixMode(GL_MODELVIEW);\nglLoadMatrixf(mv);\n",
                    lits({mv[0], mv[1], mv[2], mv[3], mv[4], mv[5], mv[6], mv[7], mv[8], mv[9], mv[10], mv[11], mv[12],
                          mv[13], mv[14], mv[15]}));
 
@@ -361,8 +365,8 @@ EngineOptions checker_options(bool fast) {
 }  // namespace
 
 void check_stress_scene(const scenes::Scene& scene, const StressCase* generated, int index, StressReport& report) {
-  auto fail = [&](const std::string& invariant, const std::string& detail) {
-    report.failures.push_back({index, invariant, detail, {}});
+  auto fail = [&](const std::string& invariant, const std::string& detail, std::size_t vertex = SIZE_MAX) {
+    report.failures.push_back({index, invariant, detail, vertex == SIZE_MAX ? -1 : int(vertex), {}});
   };
   const bool extreme = generated && generated->extreme;
   const auto spec = run_engine<Arithmetic::Spec>(scene, checker_options(false));
@@ -400,7 +404,7 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
         for (std::size_t i = 0; i < df.size(); ++i)
           if (!same_bits(parts[i], df.lit[i])) {
             fail("batch", fmt::format("draw {} vertex {}: lit in two batches ({}) differs from one batch", k, i,
-                                      fast ? "fast kernel" : "generic"));
+                                      fast ? "fast kernel" : "generic"), i);
             break;
           }
       }
@@ -424,30 +428,32 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       for (std::size_t i = 0; i < kMany; ++i)
         if (!same_bits(one[i], two[i]) || !same_bits(one[i], generic[i])) {
           fail("threads", fmt::format("draw {} vertex {}: the fast kernel on 1 and 2 threads and the generic path differ",
-                                      k, i % in_f.vertices.size()));
+                                      k, i % in_f.vertices.size()), i % in_f.vertices.size());
           break;
         }
     }
 
     // The clamped colours the rasterizer receives: finite and in [0, 1], whatever the input.
-    for (const auto& pv : raster::post_vertices<Arithmetic::Float>(df, scene.window_height, true)) {
+    const auto outside_unit = [](const raster::PostVertex<float>& pv) -> std::optional<float> {
       for (int f = 0; f < 2; ++f)
         for (int ch = 0; ch < 4; ++ch)
           for (float x : {pv.color[f][ch], pv.secondary[f][ch]})
-            if (!(x >= 0.0f && x <= 1.0f)) {
-              fail("clamped", fmt::format("draw {}: a clamped colour is {}", k, x));
-              goto clamped_done;
-            }
-    }
-  clamped_done:
+            if (!(x >= 0.0f && x <= 1.0f)) return x;
+      return std::nullopt;
+    };
+    for (const auto& pv : raster::post_vertices<Arithmetic::Float>(df, scene.window_height, true))
+      if (const std::optional<float> x = outside_unit(pv)) {
+        fail("clamped", fmt::format("draw {}: a clamped colour is {}", k, *x));
+        break;
+      }
 
     for (std::size_t i = 0; i < df.size(); ++i) {
       ++report.vertices;
-      if (!same_bits(df.lit[i], dk.lit[i])) fail("specialisation", fmt::format("draw {} vertex {}: fast kernel != generic", k, i));
+      if (!same_bits(df.lit[i], dk.lit[i])) fail("specialisation", fmt::format("draw {} vertex {}: fast kernel != generic", k, i), i);
       const bool finite_f = all_finite(df.lit[i]), finite_s = all_finite(ds.lit[i]);
       report.nonfinite_float += finite_f ? 0 : 1;
       report.nonfinite_spec += finite_s ? 0 : 1;
-      if (!extreme && !finite_s) fail("finite", fmt::format("draw {} vertex {}: the spec mode's colour is not finite", k, i));
+      if (!extreme && !finite_s) fail("finite", fmt::format("draw {} vertex {}: the spec mode's colour is not finite", k, i), i);
 
       // Conditioning: a vertex within 1e-5 of one of the equation's discontinuities (n.VP = 0,
       // a spot cone's edge), where float and double may decide differently; a half vector made
@@ -458,15 +464,18 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       bool near_edge = false;
       const float shininess[2] = {state.material[0].shininess, state.material[1].shininess};
       bool beyond_float = false;  // a factor of a term float cannot hold: pow overflows, Inf x 0 is NaN
+      const lighting::VertexTerms terms_of[2] = {lighting::vertex_terms(in_s.derived, in_s.materials, vin, 0),
+                                                 lighting::vertex_terms(in_s.derived, in_s.materials, vin, 1)};
       for (int face = 0; face < 2; ++face) {
-        const lighting::VertexTerms t = lighting::vertex_terms(in_s.derived, in_s.materials, vin, face);
+        const lighting::VertexTerms& t = terms_of[face];
         for (int l = 0; l < t.lights; ++l)
           for (double factor : {t.light[std::size_t(l)].specular_factor, t.light[std::size_t(l)].spot_factor,
                                 t.light[std::size_t(l)].attenuation})
             beyond_float = beyond_float || !(std::fabs(factor) < double(FLT_MAX) / 16.0);
         for (int l = 0; l < t.lights; ++l)
           near_edge = near_edge || std::fabs(t.light[std::size_t(l)].n_dot_vp_signed) < 1e-5 ||
-                      (t.light[std::size_t(l)].spot && std::fabs(t.light[std::size_t(l)].spot_edge_margin) < 1e-5) ||
+                      (t.light[std::size_t(l)].spot &&
+                       std::fabs(t.light[std::size_t(l)].spot_cos - in_s.derived.lights[std::size_t(l)].cos_cutoff) < 1e-5) ||
                       t.light[std::size_t(l)].half_length < 1e-2 ||
                       // x^e with 0 < e < 1 near x = 0: its slope e x^(e-1) is unbounded, so the
                       // rounding of a dot product that cancels to a small x is amplified.
@@ -495,7 +504,7 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       }
       const int faces = state.model.two_side ? 2 : 1;
       for (int face = 0; face < faces; ++face) {
-        const lighting::VertexTerms terms = lighting::vertex_terms(in_s.derived, in_s.materials, vin, face);
+        const lighting::VertexTerms& terms = terms_of[face];
         for (int which = 0; which < 2; ++which)
           for (int ch = 0; ch < 3; ++ch) {
             const bool secondary = which == 1;
@@ -525,7 +534,8 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
                 fail("bound", fmt::format("draw {} vertex {} face {} {} channel {}: float {:.9g}, exact {:.17g}: {:.1f} "
                                           "epsilons of the term scale {:.3g} (bound {})",
                                           k, i, face, secondary ? "secondary" : "primary", ch, got, exact, err, scale,
-                                          kStressScaledUlps.value));
+                                          kStressScaledUlps.value),
+                     i);
             }
           }
       }
@@ -544,11 +554,7 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
         "glEnable(GL_LIGHT{0});\n",
         L);
     // The extra light goes before the modelview load, as the case's own lights do.
-    std::string setup = generated->setup;
-    const std::size_t at = setup.find("GLfloat mv[]");
-    StressCase more = *generated;
-    more.setup = setup.substr(0, at) + extra + setup.substr(at);
-    const scenes::Scene brighter = scenes::parse_scene(more.scene_text(), "stress-monotonic.scn");
+    const scenes::Scene brighter = scenes::parse_scene(generated->scene_text({}, extra), "stress-monotonic.scn");
     const auto spec2 = run_engine<Arithmetic::Spec>(brighter, checker_options(false));
     const auto flt2 = run_engine<Arithmetic::Float>(brighter, checker_options(false));
     auto check = [&](const auto& before, const auto& after, const char* mode) {
@@ -563,7 +569,8 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
               if (std::isfinite(b) && a < b) {
                 fail("monotonic", fmt::format("{} mode, draw {} vertex {} face {} channel {}: {:.9g} with light {} "
                                               "added, {:.9g} without",
-                                              mode, k, i, face, ch, a, L, b));
+                                              mode, k, i, face, ch, a, L, b),
+                     i);
                 return;
               }
             }
@@ -594,17 +601,6 @@ void check_stress_file(const std::filesystem::path& file, StressReport& report) 
   check_stress_scene(scene, &c, 0, report);
 }
 
-namespace {
-
-// The failing vertex's index in the case, from a failure's "vertex N" (draw 0 is the only draw).
-std::vector<std::size_t> failing_vertex(const StressFailure& f) {
-  const std::size_t at = f.detail.find("vertex ");
-  if (at == std::string::npos) return {};
-  return {std::size_t(std::atoi(f.detail.c_str() + at + 7))};
-}
-
-}  // namespace
-
 StressReport run_stress(const StressOptions& options, const std::function<void(int, const StressReport&)>& progress) {
   StressReport r;
   r.seed = options.seed;
@@ -622,7 +618,7 @@ StressReport run_stress(const StressOptions& options, const std::function<void(i
       check_stress_scene(scene, &c, i, r);
     } catch (const scenes::ParseError& e) {
       // The generator wrote something the scene language refuses: a bug of the generator, kept.
-      r.failures.push_back({i, "generator", e.what(), {}});
+      r.failures.push_back({i, "generator", e.what(), -1, {}});
     }
 
     if (options.osmesa_every > 0 && i % options.osmesa_every == 0) {
@@ -635,7 +631,7 @@ StressReport run_stress(const StressOptions& options, const std::function<void(i
       const SceneComparison cmp = compare_scene(file, co);
       ++r.osmesa_cases;
       if (cmp.verdict == Verdict::Error)
-        r.failures.push_back({i, "osmesa", "the reference run failed: " + cmp.reason, {}});
+        r.failures.push_back({i, "osmesa", "the reference run failed: " + cmp.reason, -1, {}});
       else if (cmp.float_diff.vertices > 0)
         r.osmesa_max_difference = std::max(r.osmesa_max_difference, figures(cmp).max_vertex_error);
       // Against softpipe the float mode is exact (tolerance.h kColorUlpsSoftpipe) except where
@@ -643,10 +639,10 @@ StressReport run_stress(const StressOptions& options, const std::function<void(i
       // on a cone's edge is spot-cone-edge-strict), or input at float's limits. The spec mode's
       // own distance from the reference is the bound above, not this check.
       const bool float_exact = cmp.float_diff.pass() && cmp.float_sums.out_of_tolerance == 0;
-      const bool on_edge = std::find(c.features.begin(), c.features.end(), "vertex on the spot cone's edge") != c.features.end();
+      const bool on_edge = std::find(c.features.begin(), c.features.end(), kOnConeEdge) != c.features.end();
       if (!float_exact && (c.extreme || !c.known_defect.empty() || on_edge)) ++r.osmesa_explained;
       else if (!float_exact)
-        r.failures.push_back({i, "osmesa", "float mode vs softpipe: " + cmp.reason, {}});
+        r.failures.push_back({i, "osmesa", "float mode vs softpipe: " + cmp.reason, -1, {}});
       std::filesystem::remove(file);
     }
 
@@ -654,7 +650,8 @@ StressReport run_stress(const StressOptions& options, const std::function<void(i
     if (!options.out_dir.empty())
       for (std::size_t f = before; f < r.failures.size(); ++f) {
         StressFailure& failure = r.failures[f];
-        std::vector<std::size_t> only = failing_vertex(failure);
+        std::vector<std::size_t> only;
+        if (failure.vertex >= 0) only.push_back(std::size_t(failure.vertex));
         if (!only.empty() && only[0] < c.vertices.size()) {
           StressReport again;
           check_stress_scene(scenes::parse_scene(c.scene_text(only), "reduced.scn"), &c, i, again);

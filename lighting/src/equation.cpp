@@ -379,7 +379,6 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
     if (L.key.spot) {
       const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli
       lt.spot_factor = c >= L.cos_cutoff ? std::pow(std::max(c, 0.0), L.spot_exponent) : 0.0;
-      lt.spot_edge_margin = c - L.cos_cutoff;
       lt.spot_cos = c;
     }
     lt.n_dot_vp_signed = dot(n, vp);

@@ -39,8 +39,11 @@ struct StressCase {
   // follows Mesa rather than the spec: its error is measured apart.
   std::string known_defect;
   std::vector<std::string> features;  // the extremes and edge cases it contains, by name
-  std::string setup;                  // scene text up to the draw
+  std::string setup;                  // scene text up to the modelview: lights, materials, model
+  std::string modelview;              // its glLoadMatrixf, after the lights (their positions are eye coordinates)
   std::vector<std::string> vertices;  // one "glNormal3*(...); glVertex4*(...);" line per vertex
+  // The scene; `only`: just these vertices; `extra_setup`: more calls after the case's own set-up,
+  // before the modelview.
   std::string scene_text(const std::vector<std::size_t>& only = {}, const std::string& extra_setup = {}) const;
 };
 
@@ -57,8 +60,9 @@ struct StressHistogram {
 
 struct StressFailure {
   int index = 0;
-  std::string invariant;  // "finite", "clamped", "specialisation", "batch", "monotonic", "bound", "osmesa"
+  std::string invariant;  // "finite", "clamped", "specialisation", "batch", "threads", "monotonic", "bound", "osmesa"
   std::string detail;
+  int vertex = -1;        // the case's vertex it concerns, when one does (its only draw's index)
   std::filesystem::path scene;  // the case written out (empty without an output folder)
 };
 

@@ -17,11 +17,10 @@ struct LightTerms {
   double attenuation = 1.0;     // 1 / (c + l d + q d^2); 1 for a directional light
   double spot_factor = 1.0;     // (max(-VP.s, 0))^exponent inside the cone, 0 outside, 1 without spot
   double n_dot_vp = 0.0;        // max(n . VP, 0)
-  // The equation's two discontinuities, as signed margins: n . VP (the specular term exists
-  // only above 0) and the spot's c - cos(cutoff) (the vertex is in the cone at and above 0).
+  // Where the equation's two discontinuities lie: n . VP itself (the specular term exists only
+  // above 0) and the spot's c = -VP . s_dli (the vertex is in the cone from cos(cutoff) up).
   double n_dot_vp_signed = 0.0;
-  double spot_edge_margin = 1.0;
-  double spot_cos = 1.0;        // c = -VP . s_dli itself
+  double spot_cos = 1.0;
   // |VP + VP_e| before normalising to h: near 0 (the light opposite the viewer) h is the
   // normalised difference of nearly opposite vectors, and ill-conditioned.
   double half_length = 2.0;
