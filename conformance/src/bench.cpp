@@ -320,16 +320,13 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
       eo.keep_frames = false;
       eo.errors = false;
       std::vector<double> seconds;
+      const auto timed = [&](const auto& run) {
+        seconds.insert(seconds.end(), run.frame_seconds.begin(), run.frame_seconds.end());
+        lit_total = run.lit_vertices;
+      };
       for (int k = 0; k < options.repeats; ++k) {
-        if (mode == BenchMode::Spec) {
-          const auto run = run_engine<Arithmetic::Spec>(scene, eo);
-          seconds.insert(seconds.end(), run.frame_seconds.begin(), run.frame_seconds.end());
-          lit_total = run.lit_vertices;
-        } else {
-          const auto run = run_engine<Arithmetic::Float>(scene, eo);
-          seconds.insert(seconds.end(), run.frame_seconds.begin(), run.frame_seconds.end());
-          lit_total = run.lit_vertices;
-        }
+        if (mode == BenchMode::Spec) timed(run_engine<Arithmetic::Spec>(scene, eo));
+        else timed(run_engine<Arithmetic::Float>(scene, eo));
       }
       r.ok = true;
       set_times(r, seconds);
