@@ -284,25 +284,18 @@ int run_bench(const BenchArgs& a) {
 }
 
 struct StressArgs {
-  uint64_t seed = 1;
-  int cases = 1000;
-  double seconds = 0.0;
-  int osmesa_every = 50;
+  fc::StressOptions options;  // the defaults are StressOptions' own
   std::string json, out;
 };
 
 int run_stress(const StressArgs& a) {
-  fc::StressOptions o;
-  o.seed = a.seed;
-  o.cases = a.cases;
-  o.seconds = a.seconds;
-  o.osmesa_every = a.osmesa_every;
+  fc::StressOptions o = a.options;
   o.out_dir = a.out;
   const bool terminal = isatty(STDERR_FILENO) != 0;
   fc::StressReport r;
   try {
     r = fc::run_stress(o, [&](int done, const fc::StressReport& so_far) {
-      if (terminal && (done % 25 == 0 || done == a.cases))
+      if (terminal && (done % 25 == 0 || done == o.cases))
         std::cerr << fmt::format("\r\033[Kstress: {} cases, {} failures", done, so_far.failures.size()) << std::flush;
     });
   } catch (const std::exception& e) {
@@ -394,11 +387,11 @@ int main(int argc, char** argv) {
   StressArgs stress_args;
   CLI::App* stress = app.add_subcommand(
       "stress", "Random lighting states with extremes through the spec, float and fast modes (and a sample through OSMesa): check the invariants");
-  stress->add_option("--seed", stress_args.seed, "Seed (default 1): the same seed gives the same cases");
-  stress->add_option("--cases", stress_args.cases, "Cases to run (default 1000)")->check(CLI::Range(1, 100000000));
-  stress->add_option("--seconds", stress_args.seconds, "Stop after this many seconds (default: no limit)")
+  stress->add_option("--seed", stress_args.options.seed, "Seed (default 1): the same seed gives the same cases");
+  stress->add_option("--cases", stress_args.options.cases, "Cases to run (default 1000)")->check(CLI::Range(1, 100000000));
+  stress->add_option("--seconds", stress_args.options.seconds, "Stop after this many seconds (default: no limit)")
       ->check(CLI::Range(0.0, 1e7));
-  stress->add_option("--osmesa-every", stress_args.osmesa_every,
+  stress->add_option("--osmesa-every", stress_args.options.osmesa_every,
                      "Also compare every N-th case with OSMesa softpipe (default 50; 0: never)")
       ->check(CLI::Range(0, 100000000));
   stress->add_option("--json", stress_args.json, "Write the figures and failures as JSON to this file");
