@@ -6,6 +6,7 @@
 #include <GL/gl.h>
 
 #include <random>
+#include <string>
 #include <vector>
 
 #include "fixedlight/lighting/derive.h"
@@ -39,7 +40,8 @@ LightingState state(int lights, bool local_viewer) {
   return s;
 }
 
-void run(benchmark::State& st, bool fast, int lights, bool local_viewer, bool gallivm) {
+void run(benchmark::State& st, bool fast, int lights, bool local_viewer, bool gallivm,
+         KernelIsa isa = KernelIsa::Best) {
   const std::size_t n = static_cast<std::size_t>(st.range(0));
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
@@ -50,19 +52,24 @@ void run(benchmark::State& st, bool fast, int lights, bool local_viewer, bool ga
   t.fast = fast;
   t.gallivm = gallivm;
   t.gallivm_fused = cpu_has_fma();
+  t.isa = isa;
   const auto d = derive<Arithmetic::Float>(state(lights, local_viewer), ModelviewForLighting<float>{}, t);
   for (auto _ : st) {
     light_vertices<Arithmetic::Float>(d, in, {}, out);
     benchmark::DoNotOptimize(out.data());
   }
   st.counters["lit_vertices_per_s"] = benchmark::Counter(double(n) * double(st.iterations()), benchmark::Counter::kIsRate);
-  st.SetLabel(uses_fast_kernel(d) ? "fast kernel" : "generic path");
+  st.SetLabel(uses_fast_kernel(d) ? "fast kernel, " + std::string(kernel_isa_name(fast_kernel_isa(d)))
+                                   : std::string("generic path"));
 }
 
 void BM_Generic_1Light(benchmark::State& s) { run(s, false, 1, false, true); }
 void BM_Fast_1Light(benchmark::State& s) { run(s, true, 1, false, true); }
 void BM_Generic_8Lights(benchmark::State& s) { run(s, false, 8, true, true); }
 void BM_Fast_8Lights(benchmark::State& s) { run(s, true, 8, true, true); }
+// The same two kernels forced to AVX2's eight lanes, beside the CPU's widest (AVX-512's sixteen).
+void BM_Fast_1Light_Avx2(benchmark::State& s) { run(s, true, 1, false, true, KernelIsa::Avx2); }
+void BM_Fast_8Lights_Avx2(benchmark::State& s) { run(s, true, 8, true, true, KernelIsa::Avx2); }
 void BM_Generic_8Lights_Tgsi(benchmark::State& s) { run(s, false, 8, true, false); }
 void BM_Fast_8Lights_Tgsi(benchmark::State& s) { run(s, true, 8, true, false); }
 
@@ -72,6 +79,8 @@ BENCHMARK(BM_Generic_1Light)->Arg(4096)->Arg(262144)->UseRealTime();
 BENCHMARK(BM_Fast_1Light)->Arg(4096)->Arg(262144)->UseRealTime();
 BENCHMARK(BM_Generic_8Lights)->Arg(4096)->Arg(262144)->UseRealTime();
 BENCHMARK(BM_Fast_8Lights)->Arg(4096)->Arg(262144)->UseRealTime();
+BENCHMARK(BM_Fast_1Light_Avx2)->Arg(4096)->Arg(262144)->UseRealTime();
+BENCHMARK(BM_Fast_8Lights_Avx2)->Arg(4096)->Arg(262144)->UseRealTime();
 BENCHMARK(BM_Generic_8Lights_Tgsi)->Arg(4096)->UseRealTime();
 BENCHMARK(BM_Fast_8Lights_Tgsi)->Arg(4096)->UseRealTime();
 BENCHMARK_MAIN();

@@ -91,6 +91,16 @@ constexpr VariationName kVariationNames[] = {
 };
 }  // namespace
 
+std::string_view kernel_isa_name(KernelIsa isa) {
+  switch (isa) {
+    case KernelIsa::Best: return "best";
+    case KernelIsa::Avx2: return "avx2";
+    case KernelIsa::Avx512: return "avx512";
+    case KernelIsa::None: return "none";
+  }
+  return "none";
+}
+
 std::string_view variation_name(uint32_t bit) {
   for (const auto& v : kVariationNames)
     if (v.bit == bit) return v.name;
@@ -248,6 +258,7 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   d.deviations = batch.deviations;
   d.fast = batch.fast;
   d.threads = batch.threads;
+  d.isa = batch.isa;
   d.gallivm = batch.gallivm;
   d.gallivm_fused = batch.gallivm_fused;
   d.material = s.material;

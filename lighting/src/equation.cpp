@@ -415,6 +415,8 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
 }
 
 bool uses_fast_kernel(const DerivedLighting<float>& derived) { return derived.fast && fast::covers(derived); }
+KernelIsa fast_kernel_isa(const DerivedLighting<float>& derived) { return fast::isa_for(derived); }
+KernelIsa fast_kernel_best_isa() { return fast::best_isa(); }
 
 template <Arithmetic A>
 void light_vertices(const DerivedLighting<Scalar<A>>& derived,

@@ -78,12 +78,14 @@ RandomCase random_case(std::mt19937& rng) {
   return c;
 }
 
-std::vector<LitColor<float>> run(const RandomCase& c, bool gallivm, bool fast, unsigned threads = 0) {
+std::vector<LitColor<float>> run(const RandomCase& c, bool gallivm, bool fast, unsigned threads = 0,
+                                 KernelIsa isa = KernelIsa::Best) {
   BatchTraits t;
   t.gallivm = gallivm;
   t.gallivm_fused = cpu_has_fma();
   t.fast = fast;
   t.threads = threads;
+  t.isa = isa;
   const auto d = derive<Arithmetic::Float>(c.state, c.mv, t);
   std::vector<LitColor<float>> out(c.vertices.size());
   light_vertices<Arithmetic::Float>(d, c.vertices, {}, out);
@@ -94,24 +96,53 @@ bool same_bits(const std::vector<LitColor<float>>& a, const std::vector<LitColor
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(LitColor<float>)) == 0;
 }
 
+
+bool cpu_has(KernelIsa isa) {
+  BatchTraits t;
+  t.isa = isa;
+  return fast_kernel_isa(derive<Arithmetic::Float>(LightingState{}, {}, t)) == isa;
+}
+
 }  // namespace
 
 TEST_CASE("fast kernel: bit-identical to the generic float path on random states", "[lighting][fast]") {
-  std::mt19937 rng(20261213);
-  int covered = 0;
-  for (int i = 0; i < 3000; ++i) {
-    const RandomCase c = random_case(rng);
-    for (bool gallivm : {false, true}) {
-      BatchTraits t;
-      t.fast = true;
-      t.gallivm = gallivm;
-      covered += uses_fast_kernel(derive<Arithmetic::Float>(c.state, c.mv, t));
-      INFO("case " << i << (gallivm ? " gallivm" : " tgsi"));
-      REQUIRE(same_bits(run(c, gallivm, false), run(c, gallivm, true)));
+  // Each instruction set the CPU has, forced in turn (AVX2's 8 lanes and AVX-512's 16 split the
+  // 1..40 vertices of a case differently, so partial batches are covered at both widths).
+  for (const KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512}) {
+    if (!cpu_has(isa)) {
+      WARN("this CPU lacks " << kernel_isa_name(isa) << "; its kernel is not compared here");
+      continue;
     }
+    std::mt19937 rng(20261213);
+    int covered = 0;
+    for (int i = 0; i < 3000; ++i) {
+      const RandomCase c = random_case(rng);
+      for (bool gallivm : {false, true}) {
+        BatchTraits t;
+        t.fast = true;
+        t.gallivm = gallivm;
+        t.isa = isa;
+        covered += uses_fast_kernel(derive<Arithmetic::Float>(c.state, c.mv, t));
+        INFO("case " << i << (gallivm ? " gallivm " : " tgsi ") << kernel_isa_name(isa));
+        REQUIRE(same_bits(run(c, gallivm, false), run(c, gallivm, true, 0, isa)));
+      }
+    }
+    CHECK(covered == 6000);
   }
-  // On a CPU without AVX2 and FMA the kernel covers nothing and the comparison is empty.
-  if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) CHECK(covered == 6000);
+}
+
+TEST_CASE("fast kernel: the instruction set it runs with", "[lighting][fast]") {
+  BatchTraits t;
+  const auto d = derive<Arithmetic::Float>(LightingState{}, {}, t);
+  // Best is the widest the CPU has; a set the CPU lacks turns the kernel off, never on.
+  const KernelIsa best = fast_kernel_best_isa();
+  CHECK(fast_kernel_isa(d) == best);
+  if (__builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq")) CHECK(best == KernelIsa::Avx512);
+  else if (__builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma")) CHECK(best == KernelIsa::Avx2);
+  else CHECK(best == KernelIsa::None);
+  t.isa = KernelIsa::None;
+  CHECK(fast_kernel_isa(derive<Arithmetic::Float>(LightingState{}, {}, t)) == KernelIsa::None);
+  CHECK(kernel_isa_name(KernelIsa::Avx512) == "avx512");
 }
 
 TEST_CASE("fast kernel: the result does not depend on the thread count", "[lighting][fast]") {
@@ -124,4 +155,6 @@ TEST_CASE("fast kernel: the result does not depend on the thread count", "[light
   CHECK(same_bits(one, run(c, true, true, 2)));
   CHECK(same_bits(one, run(c, true, true, 3)));
   CHECK(same_bits(one, run(c, true, false)));
+  for (const KernelIsa isa : {KernelIsa::Avx2, KernelIsa::Avx512})
+    if (cpu_has(isa)) CHECK(same_bits(one, run(c, true, true, 2, isa)));
 }

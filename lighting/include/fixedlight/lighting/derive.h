@@ -106,6 +106,11 @@ enum Variation : uint32_t {
 std::string_view variation_name(uint32_t bit);
 uint32_t variation_from_name(std::string_view name);
 
+// The fast kernel's instruction set: the widest the CPU has, or one forced (to compare widths side
+// by side); every choice gives the same bits.
+enum class KernelIsa : uint8_t { Best, Avx2, Avx512, None };
+std::string_view kernel_isa_name(KernelIsa isa);  // "best", "avx2", "avx512", "none"
+
 template <class T>
 struct DerivedLighting {
   LightingKey key{};
@@ -113,6 +118,7 @@ struct DerivedLighting {
   uint32_t deviations = 0;  // PeerDeviation bits (deviation.h; the float mode only)
   bool fast = false;        // see BatchTraits
   unsigned threads = 0;
+  KernelIsa isa = KernelIsa::Best;
   bool gallivm = false;     // see BatchTraits
   bool gallivm_fused = true;
   std::array<DerivedLight<T>, kMaxLights> lights{};  // the enabled ones, ascending, first key.enabled_lights
@@ -136,6 +142,7 @@ struct BatchTraits {
   // it covers the state; bit-identical to the generic path, which stays the oracle.
   bool fast = false;
   unsigned threads = 0;     // the fast kernel's thread count (0: one per core)
+  KernelIsa isa = KernelIsa::Best;  // its instruction set
   // The float mode's program as llvmpipe's gallivm JIT runs it (z-first dot products,
   // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
   bool gallivm = false;

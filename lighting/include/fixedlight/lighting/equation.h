@@ -41,6 +41,12 @@ void light_vertices(const DerivedLighting<Scalar<A>>& derived,
 // the kernel covers the state on this CPU).
 bool uses_fast_kernel(const DerivedLighting<float>& derived);
 
+// The instruction set the fast kernel would use for this derived state: its BatchTraits::isa if
+// the CPU has it (Best: the widest the CPU has), None if the CPU lacks it. fast_kernel_best_isa():
+// what Best means on this CPU.
+KernelIsa fast_kernel_isa(const DerivedLighting<float>& derived);
+KernelIsa fast_kernel_best_isa();
+
 // GL 2.1 2.14.8: colours are clamped to [0, 1] after lighting.
 template <class T>
 Vec4<T> clamp_color(const Vec4<T>& c) {
