@@ -11,8 +11,10 @@
 #endif
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "fixedlight/lighting/fp_env.h"
 #include "fixedlight/raster/raster_constants.h"
@@ -214,12 +216,14 @@ __attribute__((target("avx2,fma"))) inline __m256i lanes_of(unsigned mask) {
 
 // Rasterizer::fragment for the covered pixels among x..x+7 of row y (y down): the same depth
 // test, colour sum, clamp and round-half-to-even (cvtps2dq under the default MXCSR, as
-// nearbyint), then the stores pixel by pixel.
+// nearbyint). The stores hold no arithmetic: eight covered pixels go out in whole vectors (their
+// colours transposed to one pixel per quad), fewer pixel by pixel.
+template <bool kDepth, bool kSum>
 __attribute__((target("avx2,fma"))) void fragments_avx2(Framebuffer& fb, const RasterState& r, int x, int y,
                                                         unsigned mask, __m256 z, const __m256 (&primary)[4],
                                                         const __m256 (&secondary)[4]) {
   const std::size_t i0 = fb.index(x, y);
-  if (r.depth_test && fb.has_depth) {
+  if constexpr (kDepth) {
     const __m256i zi = _mm256_cvtps_epi32(_mm256_mul_ps(clamp01_avx2(z), _mm256_set1_ps(float(kDepthMax))));
     auto* depth = reinterpret_cast<int*>(fb.depth.data() + i0);
     const __m256i stored = _mm256_maskload_epi32(depth, lanes_of(mask));  // 24-bit values: signed compares hold
@@ -238,39 +242,57 @@ __attribute__((target("avx2,fma"))) void fragments_avx2(Framebuffer& fb, const R
     if (!mask) return;
     if (r.depth_mask) _mm256_maskstore_epi32(depth, lanes_of(mask), zi);
   }
-  alignas(32) float cf[4][8];
-  alignas(32) int32_t cb[4][8];
+  __m256 c[4];
+  __m256i bytes = _mm256_setzero_si256();  // each pixel's RGBA8 as one little-endian 32-bit lane
   for (int k = 0; k < 4; ++k) {
     __m256 out = primary[k];
-    if (r.separate_specular && k < 3) out = _mm256_add_ps(primary[k], secondary[k]);
-    const __m256 c = clamp01_avx2(out);
-    _mm256_store_ps(cf[k], c);
-    _mm256_store_si256(reinterpret_cast<__m256i*>(cb[k]), _mm256_cvtps_epi32(_mm256_mul_ps(c, _mm256_set1_ps(kColorMax))));
+    if (kSum && k < 3) out = _mm256_add_ps(primary[k], secondary[k]);
+    c[k] = clamp01_avx2(out);
+    const __m256i q = _mm256_cvtps_epi32(_mm256_mul_ps(c[k], _mm256_set1_ps(kColorMax)));
+    bytes = _mm256_or_si256(bytes, _mm256_slli_epi32(q, 8 * k));
   }
+  // Transposed: quad L of px[q] is pixel 4L + q's (r, g, b, a).
+  const __m256 t0 = _mm256_unpacklo_ps(c[0], c[1]), t1 = _mm256_unpackhi_ps(c[0], c[1]);
+  const __m256 t2 = _mm256_unpacklo_ps(c[2], c[3]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
+  const __m256 px[4] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xee),
+                        _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xee)};
+  float* rgba = fb.rgba_float.data() + i0 * 4;
+  auto* rgba8 = reinterpret_cast<__m256i_u*>(fb.rgba8.data() + i0 * 4);
+  auto* writes = reinterpret_cast<__m256i_u*>(fb.writes.data() + i0);
+  if (mask == 0xffu) {
+    _mm256_storeu_ps(rgba, _mm256_permute2f128_ps(px[0], px[1], 0x20));
+    _mm256_storeu_ps(rgba + 8, _mm256_permute2f128_ps(px[2], px[3], 0x20));
+    _mm256_storeu_ps(rgba + 16, _mm256_permute2f128_ps(px[0], px[1], 0x31));
+    _mm256_storeu_ps(rgba + 24, _mm256_permute2f128_ps(px[2], px[3], 0x31));
+    _mm256_storeu_si256(rgba8, bytes);
+    _mm256_storeu_si256(writes, _mm256_add_epi32(_mm256_loadu_si256(writes), _mm256_set1_epi32(1)));
+    return;
+  }
+  const __m256i lanes = lanes_of(mask);
+  _mm256_maskstore_epi32(reinterpret_cast<int*>(rgba8), lanes, bytes);
+  auto* w = reinterpret_cast<int*>(writes);
+  _mm256_maskstore_epi32(w, lanes, _mm256_add_epi32(_mm256_maskload_epi32(w, lanes), _mm256_set1_epi32(1)));
   for (; mask; mask &= mask - 1) {
     const int l = __builtin_ctz(mask);
-    const std::size_t i = i0 + std::size_t(l);
-    for (int k = 0; k < 4; ++k) {
-      fb.rgba_float[i * 4 + k] = cf[k][l];
-      fb.rgba8[i * 4 + k] = static_cast<uint8_t>(cb[k][l]);
-    }
-    ++fb.writes[i];
+    const __m256 v = px[l & 3];
+    _mm_storeu_ps(rgba + 4 * l, l < 4 ? _mm256_castps256_ps128(v) : _mm256_extractf128_ps(v, 1));
   }
 }
 
 // The float mode's pixel loop eight pixels at a time: the edge functions in 64-bit lanes, the
 // planes with the same (fused or unfused) multiply-adds and the same division, lane by lane equal
-// to Plane::at; then each covered pixel's fragment in order, as the scalar loop does it.
-template <int N>
+// to Plane::at; then each covered pixel's fragment in order, as the scalar loop does it. One
+// variant per primitive's needs: depth test or not, smooth or flat, colour sum or not, and 1/w
+// varying (perspective) or constant (w equal at the corners: an orthographic projection, where
+// the 1/w plane has no gradient, so every pixel's 1/w is a0 exactly, 0 * x + a0 fused or not,
+// and one division serves).
+template <int N, bool kDepth, bool kSmooth, bool kSum, bool kConstantW>
 __attribute__((target("avx2,fma"))) void shade_rows_avx2(Framebuffer& fb, const RasterState& r, const Edges<N>& edges,
                                                          const Shading<float>& s, bool fused, int x0, int x1, int y0,
                                                          int y1) {
   const __m256 lane = _mm256_setr_ps(0, 1, 2, 3, 4, 5, 6, 7);
   __m256 c0[4], c1[4];
   for (int k = 0; k < 4; ++k) c0[k] = _mm256_set1_ps(s.flat_color[0][k]), c1[k] = _mm256_set1_ps(s.flat_color[1][k]);
-  // Without perspective (w equal at the corners: an orthographic projection) the 1/w plane has no
-  // gradient, so every pixel's 1/w is a0 exactly (0 * x + a0, fused or not) and one division serves.
-  const bool constant_w = s.w.dadx == 0.0f && s.w.dady == 0.0f;
   const __m256 rw_constant = _mm256_div_ps(_mm256_set1_ps(1.0f), _mm256_set1_ps(s.w.a0));
   for (int y = y0; y <= y1; ++y) {
     // e_i(x) = e0 + 256 (dcdy y - dcdx x): lanes x..x+3 and x+4..x+7, stepped by -256 dcdx * 8.
@@ -296,17 +318,42 @@ __attribute__((target("avx2,fma"))) void shade_rows_avx2(Framebuffer& fb, const 
       if (x1 - x < 7) mask &= (1u << (x1 - x + 1)) - 1u;
       if (!mask) continue;
       const __m256 fx = _mm256_add_ps(_mm256_set1_ps(float(x)), lane);
-      const __m256 z = _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps());
-      if (!s.flat) {
-        const __m256 rw = constant_w ? rw_constant : _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
+      __m256 z{};
+      if constexpr (kDepth) z = _mm256_add_ps(plane_at_avx2(s.z, fx, fy, fused), _mm256_setzero_ps());
+      if constexpr (kSmooth) {
+        const __m256 rw = kConstantW ? rw_constant : _mm256_div_ps(_mm256_set1_ps(1.0f), plane_at_avx2(s.w, fx, fy, fused));
         for (int k = 0; k < 4; ++k) {
           c0[k] = _mm256_mul_ps(plane_at_avx2(s.color[0][k], fx, fy, fused), rw);
-          if (s.sum) c1[k] = _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw);
+          if constexpr (kSum) c1[k] = _mm256_mul_ps(plane_at_avx2(s.color[1][k], fx, fy, fused), rw);
         }
       }
-      fragments_avx2(fb, r, x, y, mask, z, c0, c1);
+      fragments_avx2<kDepth, kSum>(fb, r, x, y, mask, z, c0, c1);
     }
   }
+}
+
+// The sixteen variants for N corners, indexed by variant_bits.
+template <int N, int... kBits>
+constexpr auto shade_rows_table(std::integer_sequence<int, kBits...>) {
+  using Fn = void (*)(Framebuffer&, const RasterState&, const Edges<N>&, const Shading<float>&, bool, int, int, int,
+                      int);
+  return std::array<Fn, sizeof...(kBits)>{
+      &shade_rows_avx2<N, (kBits & 1) != 0, (kBits & 2) != 0, (kBits & 4) != 0, (kBits & 8) != 0>...};
+}
+template <int N>
+constexpr auto kShadeRowsTable = shade_rows_table<N>(std::make_integer_sequence<int, 16>{});
+
+// What a primitive needs (the variant's template arguments, as bits): a flat primitive reads no
+// 1/w, so its constant-w bit stays off and it shares the perspective variant.
+inline int variant_bits(const Framebuffer& fb, const RasterState& r, const Shading<float>& s) {
+  const bool constant_w = !s.flat && s.w.dadx == 0.0f && s.w.dady == 0.0f;
+  return (r.depth_test && fb.has_depth ? 1 : 0) | (s.flat ? 0 : 2) | (s.sum ? 4 : 0) | (constant_w ? 8 : 0);
+}
+
+template <int N>
+void shade_rows_variant(Framebuffer& fb, const RasterState& r, const Edges<N>& edges, const Shading<float>& s,
+                        bool fused, int x0, int x1, int y0, int y1) {
+  kShadeRowsTable<N>[variant_bits(fb, r, s)](fb, r, edges, s, fused, x0, x1, y0, y1);
 }
 
 }  // namespace
@@ -321,7 +368,7 @@ __attribute__((target("fma"))) void Rasterizer<A>::shade_fma(const RasterState& 
                                                              int y1) {
   if constexpr (A == Arithmetic::Float) {
     if (cpu_has_avx2()) {
-      shade_rows_avx2(fb_, r, edges, s, fma_, x0, x1, y0, y1);
+      shade_rows_variant(fb_, r, edges, s, fma_, x0, x1, y0, y1);
       return;
     }
   }
