@@ -302,7 +302,7 @@ template <Arithmetic A>
 void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path) {
   if (!d) return;
   lit_vertices_ += d->size();
-  if (options_.feedback) feedback_.draw(*d);
+  if (options_.feedback) feedback_.draw(*d, path);
   if (rasterizer_) {
     if (path == raster::DrawPath::Immediate) {
       raster::ProcessedDraw<A> prim = *d;

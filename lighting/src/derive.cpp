@@ -88,6 +88,7 @@ constexpr VariationName kVariationNames[] = {
     {kLlvmpipeSignedArrayNormalization, "llvmpipe-signed-array-normalization"},
     {kLlvmpipeNineVertexTriangles, "llvmpipe-nine-vertex-triangles"},
     {kMesaVboColor3KeepsAlpha, "mesa-vbo-color3-keeps-alpha"},
+    {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
 };
 }  // namespace
 

@@ -265,6 +265,19 @@ std::vector<Primitive> decompose(uint32_t mode, uint32_t n) {
   return p;
 }
 
+std::vector<Primitive> decompose_segment(const Segment& s, bool setup_closes_loops) {
+  const bool piece = s.before || s.after;
+  const uint32_t mode = s.mode == GL_LINE_LOOP && piece && !setup_closes_loops ? GL_LINE_STRIP : s.mode;
+  std::vector<Primitive> p = decompose(mode, s.vertices());
+  if (p.empty()) return p;
+  if (s.before && mode == GL_LINE_STRIP) p.front().flags &= uint16_t(~kResetStipple);
+  if (s.mode == GL_POLYGON) {
+    if (s.before) p.front().flags &= uint16_t(~kEdge2);  // (v1, v2, v0): v0 -> v1 is the spoke
+    if (s.after) p.back().flags &= uint16_t(~kEdge1);    // v[n-1] -> v0 closes the polygon
+  }
+  return p;
+}
+
 template <Arithmetic A>
 std::vector<Primitive> clip_triangle(std::vector<PostVertex<Scalar<A>>>& verts, const Primitive& tri,
                                      const ViewportTransform<Scalar<A>>& vp, bool flat) {

@@ -77,7 +77,7 @@ void FeedbackEmitter<A>::emit_vertex(FeedbackItem<T>& item, const PostVertex<T>&
 }
 
 template <Arithmetic A>
-void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
+void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   const DenormalsAreZero fp_env(A == Arithmetic::Float);  // the draw pipeline runs under FTZ/DAZ
   const RasterState& r = d.raster;
   std::vector<PostVertex<T>> verts = post_vertices<A>(d, framebuffer_height_, /*clamp_colors=*/false, fused_viewport_);
@@ -105,7 +105,16 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d) {
     items_.push_back(item);
   };
 
-  for (Primitive prim : decompose(d.mode, static_cast<uint32_t>(verts.size()))) {
+  // The draw module's segments: a streamed chunk's own, or the whole draw's.
+  std::vector<Primitive> prims;
+  const auto segments =
+      d.segments.empty() ? split_draw(d.mode, static_cast<uint32_t>(verts.size()), path) : d.segments;
+  for (const Segment& g : segments)
+    for (Primitive p : decompose_segment(g)) {
+      for (int k = 0; k < p.count; ++k) p.v[k] = g.vertex(p.v[k]);
+      prims.push_back(p);
+    }
+  for (Primitive prim : prims) {
     if (prim.count == 1) {
       if (verts[prim.v[0]].clipmask == 0) point(verts[prim.v[0]]);
       continue;

@@ -738,17 +738,20 @@ std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, Pe
 }
 
 template <Arithmetic A>
-std::size_t Machine<A>::stream_chunk(uint32_t mode) const {
-  if (!draw_sink_ || stream_batches_ == 0) return 0;
-  // Whole rasterizer batches; 0 for strips, fans, loops and polygons, which share vertices
-  // across any split.
-  return std::size_t(stream_batches_) * batch_vertices(mode);
+std::vector<Segment> Machine<A>::stream_plan(uint32_t mode, std::size_t count, DrawPath path) const {
+  if (!draw_sink_ || stream_batches_ == 0 || count > UINT32_MAX) return {};
+  // Quick refusal: fewer vertices than one chunk's shortest segments cannot be split into chunks.
+  if (count <= std::size_t(stream_batches_) * 1023) return {};
+  std::vector<Segment> plan = split_draw(mode, static_cast<uint32_t>(count), path,
+                                        (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0);
+  if (plan.size() <= stream_batches_) plan.clear();
+  return plan;
 }
 
 template <Arithmetic A>
 template <class IndexOf>
-GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, std::size_t chunk, const IndexOf& index_of,
-                                  std::optional<ProcessedDraw<A>>* out) {
+GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, const std::vector<Segment>& plan,
+                                  const IndexOf& index_of, std::optional<ProcessedDraw<A>>* out) {
   // GL draws nothing when an element lies outside the bound arrays; the arrays' extents make the
   // fetchable indices one interval, so the smallest and the largest index decide for all, before
   // any chunk is drawn.
@@ -756,14 +759,25 @@ GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, std::size_t 
   for (std::size_t k = 1; k < count; ++k) lo = std::min(lo, index_of(k)), hi = std::max(hi, index_of(k));
   PendingVertex probe{};
   if (!fetch(lo, &probe) || !fetch(hi, &probe)) return GLError::NoError;
+  const uint64_t first_stream_index = next_stream_index_;
   std::vector<PendingVertex> verts;
-  for (std::size_t begin = 0; begin < count; begin += chunk) {
-    const std::size_t n = std::min(chunk, count - begin);
-    verts.resize(n);
-    fetch_all(n, [&](std::size_t k) { return index_of(begin + k); }, verts.data());  // all inside
+  for (std::size_t g0 = 0; g0 < plan.size(); g0 += stream_batches_) {
+    const std::size_t g1 = std::min(plan.size(), g0 + stream_batches_);
+    // The chunk's vertices: its segments' positions [begin, end) of the draw, after the draw's
+    // first vertex when a later piece of a fan or a loop's closing piece refers to it.
+    const uint32_t begin = plan[g0].start, end = plan[g1 - 1].start + plan[g1 - 1].count;
+    bool needs_first = false;
+    for (std::size_t g = g0; g < g1; ++g) needs_first |= plan[g].spoke || plan[g].close;
+    const uint32_t prefix = needs_first && begin != 0 ? 1 : 0;
+    auto position = [&](std::size_t k) { return prefix && k == 0 ? std::size_t(0) : begin + k - prefix; };
+    verts.resize(prefix + end - begin);
+    fetch_all(verts.size(), [&](std::size_t k) { return index_of(position(k)); }, verts.data());  // all inside
+    for (std::size_t k = 0; k < verts.size(); ++k) verts[k].stream_index = first_stream_index + position(k);
     std::optional<ProcessedDraw<A>> d;
     process(mode, verts, {lighting_.material}, 0, &d);
-    if (begin + n < count) {
+    d->segments.assign(plan.begin() + std::ptrdiff_t(g0), plan.begin() + std::ptrdiff_t(g1));
+    for (Segment& g : d->segments) g.start = g.start - begin + prefix;  // position 0 stays the first vertex
+    if (g1 < plan.size()) {
       ++streamed_chunks_;
       draw_sink_(*d);
       recycle(*d);
@@ -771,6 +785,7 @@ GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, std::size_t 
       *out = std::move(d);
     }
   }
+  next_stream_index_ = first_stream_index + count;
   return GLError::NoError;
 }
 
@@ -781,10 +796,10 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
   if (!vertex_array_.enabled) return GLError::NoError;
-  if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
-    return draw_streamed(mode, std::size_t(count), chunk, [&](std::size_t k) { return first + int(k); }, out);
-  // GL 2.1 2.5: GL_OUT_OF_MEMORY, refused before allocating (strips, fans, loops and polygons
-  // are held whole; independent primitives stream in bounded chunks above).
+  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays); !plan.empty())
+    return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, out);
+  // GL 2.1 2.5: GL_OUT_OF_MEMORY, refused before allocating (a draw held whole: without a sink to
+  // stream to; with one, long draws stream in bounded chunks above).
   if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), [&](std::size_t k) { return first + int(k); }, verts.data()) < verts.size())
@@ -810,8 +825,8 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
                             : type == GL_UNSIGNED_SHORT ? read_scalar<uint16_t>(p)
                                                         : read_scalar<uint32_t>(p));
   };
-  if (const std::size_t chunk = stream_chunk(mode); chunk && std::size_t(count) > chunk)
-    return draw_streamed(mode, std::size_t(count), chunk, index_of, out);
+  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Elements); !plan.empty())
+    return draw_streamed(mode, std::size_t(count), plan, index_of, out);
   if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;  // as in draw_arrays
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), index_of, verts.data()) < verts.size()) return GLError::NoError;

@@ -692,36 +692,37 @@ void Rasterizer<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   post_vertices_into<A>(d, fb_.height, /*clamp_colors=*/true, fma_, post_);
   std::vector<PostVertex<T>>& verts = post_;
   const uint32_t n = static_cast<uint32_t>(verts.size());
-  // Independent primitives go through the draw module in batches of whole primitives of at most
-  // kBatchVertices vertices; each batch decides on its own whether it needs the clipper.
-  const uint32_t step = batch_vertices(d.mode);  // 0: strips, fans, loops, polygons: one batch (see draw_batch)
-  if (step == 0 || n <= kBatchVertices) {
-    draw_batch(d, path, verts, 0, n);
-    return;
+  // The draw module's segments (draw_split.h): each decides on its own whether it needs the
+  // clipper. A streamed chunk brings its own; a whole draw's follow from its mode, size and path.
+  if (!d.segments.empty()) {
+    for (const Segment& g : d.segments) draw_segment(d, g, verts);
+  } else {
+    const bool loop_pieces = (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0;
+    for (const Segment& g : split_draw(d.mode, n, path, loop_pieces)) draw_segment(d, g, verts);
   }
-  for (uint32_t first = 0; first < n; first += step) draw_batch(d, path, verts, first, std::min(step, n - first));
 }
 
 template <Arithmetic A>
-void Rasterizer<A>::draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::vector<PostVertex<T>>& verts,
-                               uint32_t first, uint32_t count) {
+void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, std::vector<PostVertex<T>>& verts) {
   const RasterState& r = d.raster;
   const bool flat = r.shade_model == GL_FLAT;
   const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;
+  const DrawPath path = g.path;
+  const uint32_t count = g.vertices();
   bool clipped = false;
-  for (uint32_t i = first; i < first + count && !clipped; ++i) clipped = verts[i].clipmask != 0;
+  for (uint32_t i = 0; i < count && !clipped; ++i) clipped = verts[g.vertex(i)].clipmask != 0;
   // The draw module's primitive pipeline runs for polygon modes or a batch with a clipped
   // vertex; otherwise llvmpipe takes the vertices as they are (lp_setup_vbuf.c).
   const bool pipeline = unfilled || clipped;
 
-  if (!pipeline && d.mode == GL_TRIANGLES && count == 9 && !flat && path != DrawPath::Elements &&
+  if (!pipeline && g.mode == GL_TRIANGLES && count == 9 && !flat && path != DrawPath::Elements &&
       (variations_ & lighting::kLlvmpipeNineVertexTriangles)) {
     // Known reference defect llvmpipe-nine-vertex-triangles (GL 2.1 3.5 wants all three
     // triangles): lp_setup_analyse_triangles, written for one desktop compositor's window bars,
     // sees a 9-vertex list whose last triangle lies on one row (equal window y) as a rectangle in
     // disguise. It draws the rectangle when the first six vertices have its exact pattern and
     // nothing otherwise; the rectangle is drawn here as the two triangles that make it.
-    const PostVertex<T>* v = &verts[first];
+    const PostVertex<T>* v = &verts[g.vertex(0)];  // a triangle list's segment: consecutive vertices
     if (v[6].window.y == v[7].window.y && v[6].window.y == v[8].window.y) {
       const bool rectangle = v[0].window.x == v[1].window.x && v[0].window.x == v[5].window.x &&
                              v[2].window.x == v[3].window.x && v[2].window.x == v[4].window.x &&
@@ -734,20 +735,20 @@ void Rasterizer<A>::draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::ve
       return;
     }
   }
-  std::vector<Primitive> prims = decompose(d.mode, count);
-  if (!pipeline && d.mode == GL_QUADS && !flat && path != DrawPath::Elements) {
+  std::vector<Primitive> prims = decompose_segment(g, /*setup_closes_loops=*/!pipeline);
+  if (!pipeline && g.mode == GL_QUADS && !flat && path != DrawPath::Elements) {
     // lp_setup_draw_arrays splits a smooth quad along v0-v2: (v0, v1, v2), (v0, v2, v3).
     for (std::size_t k = 0; k + 1 < prims.size(); k += 2) {
       const uint32_t q = prims[k].v[0];  // quads decompose to (q, q+1, q+3), (q+1, q+2, q+3)
       prims[k].v[0] = q, prims[k].v[1] = q + 1, prims[k].v[2] = q + 2;
       prims[k + 1].v[0] = q, prims[k + 1].v[1] = q + 2, prims[k + 1].v[2] = q + 3;
     }
-  } else if (!pipeline && d.mode == GL_QUAD_STRIP) {
+  } else if (!pipeline && g.mode == GL_QUAD_STRIP) {
     // llvmpipe's own decomposition emits each quad's two triangles in the other order.
     for (std::size_t k = 0; k + 1 < prims.size(); k += 2) std::swap(prims[k], prims[k + 1]);
   }
   for (Primitive& p : prims)
-    for (int k = 0; k < p.count; ++k) p.v[k] += first;
+    for (int k = 0; k < p.count; ++k) p.v[k] = g.vertex(p.v[k]);
 
   const auto vp = viewport_transform<A>(r, fb_.height);
   const bool front_ccw = r.front_face == GL_CCW;

@@ -100,6 +100,9 @@ enum Variation : uint32_t {
   // Mesa's vbo keeps the alpha of an earlier glColor4 through a glColor3 once the colour's active
   // size has shrunk to 3 and regrown within a 4-wide vertex format (conformance::VboModel).
   kMesaVboColor3KeepsAlpha = 1u << 10,
+  // llvmpipe closes every piece of a split indexed line loop with a chord of its own (the draw
+  // module leaves the pieces loops; raster::split_draw, raster::Rasterizer).
+  kLlvmpipeSplitIndexedLoopChords = 1u << 11,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "fixedlight/raster/draw_split.h"
 #include "fixedlight/raster/machine.h"
 
 namespace fl::raster {
@@ -72,6 +73,14 @@ void post_vertices_into(const ProcessedDraw<A>& d, int framebuffer_height, bool 
 // Splits a GL primitive of `count` vertices into points, lines and triangles in the order and
 // with the vertex order Mesa's decomposition uses with the last-vertex provoking convention.
 std::vector<Primitive> decompose(uint32_t mode, uint32_t count);
+
+// A segment's primitives (draw_split.h), indexed 0..s.vertices() (map them with s.vertex()), with
+// draw_decompose_tmp.h's split flags: a line strip continuing an earlier piece keeps its stipple
+// running, and a polygon piece has no edge along a split (its spoke after an earlier piece, its
+// closing edge before a later one), so the pieces together decompose as the whole draw does.
+// A piece left a line loop (split_draw's indexed_loop_pieces) closes only when `setup_closes_loops`
+// (llvmpipe's setup, which always closes a loop); the pipeline closes a loop only when unsplit.
+std::vector<Primitive> decompose_segment(const Segment& s, bool setup_closes_loops = false);
 
 // Sutherland-Hodgman clipping of one triangle against the planes in `clipmask` (draw_pipe_clip.c
 // do_clip_tri): appends new vertices to `verts` and returns the emitted triangles (a fan with the

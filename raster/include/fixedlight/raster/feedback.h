@@ -51,7 +51,9 @@ class FeedbackEmitter {
   explicit FeedbackEmitter(int framebuffer_height, bool fused_viewport = false)
       : framebuffer_height_(framebuffer_height), fused_viewport_(fused_viewport) {}
   void pass_through(float value);
-  void draw(const ProcessedDraw<A>& d);
+  // `path` splits a whole draw into the draw module's segments (draw_split.h), as Mesa's
+  // feedback runs it: a polygon piece's first triangle resets the stipple (a reset token).
+  void draw(const ProcessedDraw<A>& d, DrawPath path = DrawPath::Immediate);
   const std::vector<FeedbackItem<T>>& items() const { return items_; }
   std::vector<FeedbackItem<T>> take() { return std::move(items_); }
 

@@ -20,6 +20,7 @@
 #include "fixedlight/lighting/derive.h"
 #include "fixedlight/lighting/equation.h"
 #include "fixedlight/lighting/state.h"
+#include "fixedlight/raster/draw_split.h"
 #include "fixedlight/raster/matrix.h"
 
 namespace fl::raster {
@@ -90,6 +91,9 @@ struct ProcessedDraw {
   RasterState raster;
   lighting::LightingKey key;
   uint32_t draw_index = 0;                        // running number of the draw in the scene
+  // A streamed chunk's segments of the draw (draw_split.h), over this chunk's vertices; empty
+  // for a whole draw, whose segments follow from mode, size and path.
+  std::vector<Segment> segments;
   std::shared_ptr<const DrawLightingInputs<A>> lighting_inputs;  // with Machine::set_keep_lighting_inputs
   std::size_t size() const { return clip.size(); }
 };
@@ -110,11 +114,12 @@ class Machine {
   // Keep every draw's lighting inputs in ProcessedDraw::lighting_inputs (for term attribution).
   void set_keep_lighting_inputs(bool on) { keep_lighting_inputs_ = on; }
   // Float mode: light with the fast kernel where it covers the state (bit-identical results).
-  // Streaming: glDrawArrays/glDrawElements of independent primitives (points, lines, triangles,
-  // quads) longer than `batches` of the rasterizer's batches are processed chunk by chunk, every
-  // chunk but the last handed to `sink` as its own draw, so that no stage holds a copy of the
-  // whole draw. The chunks end on batch boundaries, where llvmpipe's draw module splits anyway,
-  // so pixels and feedback do not change (a test proves it). No sink, or batches 0: whole draws.
+  // Streaming: glDrawArrays/glDrawElements of more than `batches` of the draw module's segments
+  // (draw_split.h), in any mode, are processed chunk by chunk, every chunk but the last handed to
+  // `sink` as its own draw, so that no stage holds a copy of the whole draw. A chunk is whole
+  // segments, with the vertices strips share across them and a fan's or loop's first vertex,
+  // and carries those segments, so pixels and feedback do not change (a test proves it); each
+  // vertex keeps its stream number in the whole draw. No sink, or batches 0: whole draws.
   void set_draw_sink(std::function<void(ProcessedDraw<A>&)> sink, uint32_t batches) {
     draw_sink_ = std::move(sink);
     stream_batches_ = batches;
@@ -274,9 +279,10 @@ class Machine {
   uint64_t streamed_chunks_ = 0;  // chunks handed to the sink
   ProcessedDraw<A> spare_;        // buffers of a finished draw (recycle), refilled by the next
   std::vector<lighting::LightingInput<T>> spare_inputs_;
-  std::size_t stream_chunk(uint32_t mode) const;
+  // The segments of a draw to stream, or none when it is drawn whole (no sink, or few segments).
+  std::vector<Segment> stream_plan(uint32_t mode, std::size_t count, DrawPath path) const;
   template <class IndexOf>
-  GLError draw_streamed(uint32_t mode, std::size_t count, std::size_t chunk, const IndexOf& index_of,
+  GLError draw_streamed(uint32_t mode, std::size_t count, const std::vector<Segment>& plan, const IndexOf& index_of,
                         std::optional<ProcessedDraw<A>>* out);
   unsigned lighting_threads_ = 0;
   bool llvmpipe_program_ = false;

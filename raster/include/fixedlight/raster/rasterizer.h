@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fixedlight/raster/draw_pipeline.h"
+#include "fixedlight/raster/draw_split.h"
 #include "fixedlight/raster/machine.h"
 
 namespace fl::raster {
@@ -29,9 +30,6 @@ struct Framebuffer {
   std::size_t index(int x, int y_down) const { return static_cast<std::size_t>(y_down) * width + x; }
 };
 
-// How a draw reached the pipeline: it decides llvmpipe's quad split and whether its triangle-list
-// analysis runs (lp_setup_vbuf.c: for non-indexed draws only).
-enum class DrawPath : uint8_t { Immediate, Arrays, Elements };
 
 template <Arithmetic A>
 class Rasterizer {
@@ -49,8 +47,7 @@ class Rasterizer {
 
  private:
   struct SetupVertex;  // window position and the colours setup reads
-  void draw_batch(const ProcessedDraw<A>& d, DrawPath path, std::vector<PostVertex<T>>& verts,
-                  uint32_t first, uint32_t count);
+  void draw_segment(const ProcessedDraw<A>& d, const Segment& g, std::vector<PostVertex<T>>& verts);
   void triangle(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b, const PostVertex<T>& c);
   void line(const RasterState& r, const PostVertex<T>& a, const PostVertex<T>& b);
   void point(const RasterState& r, const PostVertex<T>& v);
