@@ -7,6 +7,13 @@
 
 namespace fl::raster {
 
+namespace {
+// The llvm middle end's max_vertices (draw_pt_fetch_shade_pipeline_llvm.c: at least 4096 after
+// its MAX2, whatever the vertex size) and vsplit's SEGMENT_SIZE (draw_pt_vsplit.c).
+constexpr uint32_t kMaxVertices = 4096;
+constexpr uint32_t kSegmentSize = 1024;
+}  // namespace
+
 PrimitiveShape primitive_shape(uint32_t mode) {
   switch (mode) {
     case GL_POINTS: return {1, 1};
@@ -29,20 +36,21 @@ uint32_t whole_primitive_vertices(uint32_t mode, uint32_t count) {
   return count - (count - s.first) % s.incr;
 }
 
-namespace {
-// The llvm middle end's max_vertices (draw_pt_fetch_shade_pipeline_llvm.c: at least 4096 after
-// its MAX2, whatever the vertex size) and vsplit's SEGMENT_SIZE (draw_pt_vsplit.c).
-constexpr uint32_t kMaxVertices = 4096;
-constexpr uint32_t kSegmentSize = 1024;
-}  // namespace
 
-std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces) {
+uint32_t elements_piece_limit(uint32_t index_size, uint32_t min_index, uint32_t max_index, uint32_t count) {
+  const bool direct = index_size == 2 && min_index == 0 && count > 0 && max_index - min_index <= count - 1;
+  return direct ? kMaxVertices : kSegmentSize;
+}
+
+std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces,
+                                uint32_t elements_limit) {
   count = whole_primitive_vertices(mode, count);
   if (count == 0) return {};
   const bool fan = mode == GL_TRIANGLE_FAN || mode == GL_POLYGON;
   const bool loop = mode == GL_LINE_LOOP;
   const bool shared = mode != GL_POINTS && mode != GL_LINES && mode != GL_TRIANGLES && mode != GL_QUADS;
-  if (count <= kMaxVertices || (path == DrawPath::Immediate && shared)) return {Segment{mode, 0, count, false, false, false, false, path}};
+  const uint32_t one_piece = path == DrawPath::Elements ? std::min(elements_limit, kMaxVertices) : kMaxVertices;
+  if (count <= one_piece || (path == DrawPath::Immediate && shared)) return {Segment{mode, 0, count, false, false, false, false, path}};
   // draw_split_tmp.h: pieces of `most` vertices, each next one starting `rollback` vertices
   // before the end of the last (the vertices its first primitive shares with the one before).
   uint32_t most = kMaxVertices;

@@ -108,7 +108,8 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   // The draw module's segments: a streamed chunk's own, or the whole draw's.
   std::vector<Primitive> prims;
   const auto segments =
-      d.segments.empty() ? split_draw(d.mode, static_cast<uint32_t>(verts.size()), path) : d.segments;
+      d.segments.empty() ? split_draw(d.mode, static_cast<uint32_t>(verts.size()), path, false, d.elements_piece_limit)
+                         : d.segments;
   for (const Segment& g : segments)
     for (Primitive p : decompose_segment(g)) {
       for (int k = 0; k < p.count; ++k) p.v[k] = g.vertex(p.v[k]);

@@ -738,12 +738,13 @@ std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, Pe
 }
 
 template <Arithmetic A>
-std::vector<Segment> Machine<A>::stream_plan(uint32_t mode, std::size_t count, DrawPath path) const {
+std::vector<Segment> Machine<A>::stream_plan(uint32_t mode, std::size_t count, DrawPath path,
+                                            uint32_t elements_limit) const {
   if (!draw_sink_ || stream_batches_ == 0 || count > UINT32_MAX) return {};
   // Quick refusal: fewer vertices than one chunk's shortest segments cannot be split into chunks.
   if (count <= std::size_t(stream_batches_) * 1023) return {};
   std::vector<Segment> plan = split_draw(mode, static_cast<uint32_t>(count), path,
-                                        (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0);
+                                        (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0, elements_limit);
   if (plan.size() <= stream_batches_) plan.clear();
   return plan;
 }
@@ -796,7 +797,7 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
   if (!vertex_array_.enabled) return GLError::NoError;
-  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays); !plan.empty())
+  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays, 0); !plan.empty())
     return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, out);
   // GL 2.1 2.5: GL_OUT_OF_MEMORY, refused before allocating (a draw held whole: without a sink to
   // stream to; with one, long draws stream in bounded chunks above).
@@ -825,12 +826,19 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
                             : type == GL_UNSIGNED_SHORT ? read_scalar<uint16_t>(p)
                                                         : read_scalar<uint32_t>(p));
   };
-  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Elements); !plan.empty())
+  uint32_t lo = UINT32_MAX, hi = 0;  // the index bounds Mesa computes for client arrays
+  for (std::size_t k = 0; k < std::size_t(count); ++k) {
+    const uint32_t i = static_cast<uint32_t>(index_of(k));
+    lo = std::min(lo, i), hi = std::max(hi, i);
+  }
+  const uint32_t limit = elements_piece_limit(uint32_t(isz), lo, hi, uint32_t(count));
+  if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Elements, limit); !plan.empty())
     return draw_streamed(mode, std::size_t(count), plan, index_of, out);
   if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;  // as in draw_arrays
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), index_of, verts.data()) < verts.size()) return GLError::NoError;
   process(mode, verts, {lighting_.material}, 0, out);
+  if (*out) (*out)->elements_piece_limit = limit;
   return GLError::NoError;
 }
 

@@ -698,7 +698,7 @@ void Rasterizer<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
     for (const Segment& g : d.segments) draw_segment(d, g, verts);
   } else {
     const bool loop_pieces = (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0;
-    for (const Segment& g : split_draw(d.mode, n, path, loop_pieces)) draw_segment(d, g, verts);
+    for (const Segment& g : split_draw(d.mode, n, path, loop_pieces, d.elements_piece_limit)) draw_segment(d, g, verts);
   }
 }
 

@@ -16,9 +16,9 @@ namespace {
 
 using Piece = std::tuple<uint32_t, uint32_t>;  // start, count
 
-std::vector<Piece> pieces(uint32_t mode, uint32_t count, DrawPath path) {
+std::vector<Piece> pieces(uint32_t mode, uint32_t count, DrawPath path, uint32_t elements_limit = 4096) {
   std::vector<Piece> out;
-  for (const Segment& g : split_draw(mode, count, path)) out.emplace_back(g.start, g.count);
+  for (const Segment& g : split_draw(mode, count, path, false, elements_limit)) out.emplace_back(g.start, g.count);
   return out;
 }
 
@@ -59,6 +59,15 @@ TEST_CASE("draw split: the pieces of long indexed draws, and glBegin/glEnd", "[r
         P{{0, 1024}, {1022, 1024}, {2044, 1024}, {3066, 1024}, {4088, 912}});
   CHECK(pieces(GL_TRIANGLES, 5000, DrawPath::Elements).front() == Piece{0, 1023});
   CHECK(pieces(GL_TRIANGLE_STRIP, 3000, DrawPath::Elements) == P{{0, 3000}});  // vsplit_primitive's direct path
+  // The direct path: 16-bit indices from 0 whose range is no wider than the draw; else pieces.
+  CHECK(elements_piece_limit(2, 0, 2999, 3000) == 4096);
+  CHECK(elements_piece_limit(4, 0, 2999, 3000) == 1024);
+  CHECK(elements_piece_limit(1, 0, 200, 300) == 1024);
+  CHECK(elements_piece_limit(2, 1, 3000, 3000) == 1024);
+  CHECK(elements_piece_limit(2, 0, 5998, 3000) == 1024);
+  CHECK(pieces(GL_QUAD_STRIP, 3000, DrawPath::Elements, elements_piece_limit(4, 0, 2999, 3000)) ==
+        P{{0, 1024}, {1022, 1024}, {2044, 956}});
+  CHECK(pieces(GL_QUAD_STRIP, 1024, DrawPath::Elements, 1024) == P{{0, 1024}});
   CHECK(pieces(GL_TRIANGLE_STRIP, 10000, DrawPath::Immediate) == P{{0, 10000}});
   CHECK(pieces(GL_TRIANGLES, 10000, DrawPath::Immediate).size() == 3);
 }

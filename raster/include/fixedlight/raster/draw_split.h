@@ -40,16 +40,23 @@ struct Segment {
 // - Arrays (and independent primitives from glBegin/glEnd): one segment up to 4096 vertices
 //   (the llvm middle end's max_vertices); beyond, pieces of 4096 (trimmed to whole primitives),
 //   1024 for fans and polygons, 1023 for line loops.
-// - Elements: one segment up to 4096 (vsplit_primitive's direct path, taken for 16-bit indices
-//   whose range is no wider than the draw; assumed), pieces of 1024 (1023 for triangles and line
-//   loops) beyond.
+// - Elements: one segment up to `elements_limit` (elements_piece_limit), pieces of 1024 (1023
+//   for triangles and line loops) beyond.
 // - Immediate strips, fans, loops and polygons: one segment (vbo_exec's own buffer wrapping is
 //   not modelled).
 // `indexed_loop_pieces`: known reference defect llvmpipe-split-indexed-loop-chords (GL 2.1 2.6.1
 // wants one closed loop): Mesa's indexed splitter (vsplit_segment_loop_<type>) does not mark an
 // indexed loop's pieces to be drawn as strips, so they stay GL_LINE_LOOP, and llvmpipe's setup
 // closes each piece it draws with a chord from its last vertex to its first. Off normally.
-std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces = false);
+std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces = false,
+                                uint32_t elements_limit = 4096);
+
+// The most indices llvmpipe's draw module takes as one piece of an indexed draw: 4096 when
+// vsplit_primitive's direct path applies (draw_pt_vsplit_tmp.h: 16-bit indices from 0 whose range
+// [min, max] is no wider than the draw; the bounds are known, as Mesa computes them for client
+// arrays), else vsplit's SEGMENT_SIZE, 1024. (The direct path fetches every vertex of the range,
+// so an unreferenced clipped vertex inside it would send the draw to the clipper: not modelled.)
+uint32_t elements_piece_limit(uint32_t index_size, uint32_t min_index, uint32_t max_index, uint32_t count);
 
 // draw_pt_split_prim: the vertices of a mode's first primitive and those each next one adds
 // (points 1/1, lines 2/2, strips and loops 2/1, triangles 3/3, triangle strips, fans and

@@ -94,6 +94,8 @@ struct ProcessedDraw {
   // A streamed chunk's segments of the draw (draw_split.h), over this chunk's vertices; empty
   // for a whole draw, whose segments follow from mode, size and path.
   std::vector<Segment> segments;
+  // glDrawElements: the most indices the draw module takes as one piece (elements_piece_limit).
+  uint32_t elements_piece_limit = 4096;
   std::shared_ptr<const DrawLightingInputs<A>> lighting_inputs;  // with Machine::set_keep_lighting_inputs
   std::size_t size() const { return clip.size(); }
 };
@@ -280,7 +282,7 @@ class Machine {
   ProcessedDraw<A> spare_;        // buffers of a finished draw (recycle), refilled by the next
   std::vector<lighting::LightingInput<T>> spare_inputs_;
   // The segments of a draw to stream, or none when it is drawn whole (no sink, or few segments).
-  std::vector<Segment> stream_plan(uint32_t mode, std::size_t count, DrawPath path) const;
+  std::vector<Segment> stream_plan(uint32_t mode, std::size_t count, DrawPath path, uint32_t elements_limit) const;
   template <class IndexOf>
   GLError draw_streamed(uint32_t mode, std::size_t count, const std::vector<Segment>& plan, const IndexOf& index_of,
                         std::optional<ProcessedDraw<A>>* out);
