@@ -79,6 +79,7 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
     eo.llvmpipe_program = llvmpipe_program;
     eo.fast_lighting = true;  // bit-identical to the generic path (tests prove it), and faster
     eo.feedback = false;      // a picture needs no feedback stream
+    eo.float_colors = out_path.extension() != ".png";  // only OpenEXR shows the unquantised colours
     eo.time_limit_seconds = time_limit;
     fc::EngineRun<fl::Arithmetic::Float> run;
     try {

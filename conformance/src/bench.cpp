@@ -318,6 +318,7 @@ SceneBench bench_scene(const std::filesystem::path& file, const BenchOptions& op
       eo.fast_lighting = mode == BenchMode::Fast;
       eo.feedback = false;
       eo.keep_frames = false;
+      eo.float_colors = false;  // timed for RGBA8 pictures, as OSMesa renders them
       eo.errors = false;
       std::vector<double> seconds;
       const auto timed = [&](const auto& run) {

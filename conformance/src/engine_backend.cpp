@@ -77,7 +77,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
                                            "of memory available",
                                            scene.path, scene.window_width, scene.window_height, need >> 20,
                                            raster::available_memory_bytes() >> 20));
-    rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer());
+    rasterizer_.emplace(scene.window_width, scene.window_height, scene.has_depth_buffer(), options.float_colors);
     rasterizer_->set_variations(options.variations);
   }
   // Frame times start here: allocating the framebuffer is set-up, as creating the reference's

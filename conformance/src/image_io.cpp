@@ -66,6 +66,8 @@ Rgba8Image to_rgba8_image(const raster::Framebuffer& fb) {
 }
 
 FloatImage to_float_image(const raster::Framebuffer& fb) {
+  if (fb.rgba_float.size() != fb.rgba8.size())
+    throw std::logic_error("to_float_image: the framebuffer was rendered without its float colours (float_colors off)");
   FloatImage img;
   img.width = fb.width;
   img.height = fb.height;

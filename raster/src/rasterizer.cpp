@@ -23,12 +23,12 @@ namespace fl::raster {
 
 bool reference_uses_fma() { return cpu_has_fma(); }
 
-Framebuffer::Framebuffer(int w, int h, bool depth_buffer)
+Framebuffer::Framebuffer(int w, int h, bool depth_buffer, bool float_colors)
     : width(w),
       height(h),
       has_depth(depth_buffer),
       rgba8(static_cast<std::size_t>(w) * h * 4, 0),
-      rgba_float(static_cast<std::size_t>(w) * h * 4, 0.0f),
+      rgba_float(float_colors ? static_cast<std::size_t>(w) * h * 4 : 0, 0.0f),
       depth(depth_buffer ? static_cast<std::size_t>(w) * h : 0, 0),
       writes(static_cast<std::size_t>(w) * h, 0),
       background(static_cast<std::size_t>(w) * h * 4, 0) {}
@@ -114,8 +114,8 @@ bool depth_passes(uint32_t func, uint32_t z, uint32_t stored) {
 }  // namespace
 
 template <Arithmetic A>
-Rasterizer<A>::Rasterizer(int width, int height, bool depth_buffer)
-    : fb_(width, height, depth_buffer), fma_(A == Arithmetic::Float ? reference_uses_fma() : true) {}
+Rasterizer<A>::Rasterizer(int width, int height, bool depth_buffer, bool float_colors)
+    : fb_(width, height, depth_buffer, float_colors), fma_(A == Arithmetic::Float ? reference_uses_fma() : true) {}
 
 template <Arithmetic A>
 void Rasterizer<A>::clear(const ClearRequest& req, const RasterState& state) {
@@ -124,11 +124,12 @@ void Rasterizer<A>::clear(const ClearRequest& req, const RasterState& state) {
     uint8_t b[4];
     const float c[4] = {req.color_value.x, req.color_value.y, req.color_value.z, req.color_value.w};
     for (int k = 0; k < 4; ++k) b[k] = static_cast<uint8_t>(round_even(clamp01(c[k]) * kColorMax));
+    const bool floats = !fb_.rgba_float.empty();
     for (std::size_t i = 0; i < fb_.writes.size(); ++i) {
       for (int k = 0; k < 4; ++k) {
         fb_.rgba8[i * 4 + k] = b[k];
         fb_.background[i * 4 + k] = b[k];
-        fb_.rgba_float[i * 4 + k] = clamp01(c[k]);
+        if (floats) fb_.rgba_float[i * 4 + k] = clamp01(c[k]);
       }
       fb_.writes[i] = 0;
     }
@@ -160,7 +161,7 @@ __attribute__((always_inline)) inline void Rasterizer<A>::fragment(const RasterS
   }
   for (int k = 0; k < 4; ++k) {
     const T c = clamp01(out[k]);
-    fb_.rgba_float[i * 4 + k] = static_cast<float>(c);
+    if (!fb_.rgba_float.empty()) fb_.rgba_float[i * 4 + k] = static_cast<float>(c);
     fb_.rgba8[i * 4 + k] = static_cast<uint8_t>(round_even(c * T(kColorMax)));
   }
   ++fb_.writes[i];
@@ -256,14 +257,16 @@ __attribute__((target("avx2,fma"))) void fragments_avx2(Framebuffer& fb, const R
   const __m256 t2 = _mm256_unpacklo_ps(c[2], c[3]), t3 = _mm256_unpackhi_ps(c[2], c[3]);
   const __m256 px[4] = {_mm256_shuffle_ps(t0, t2, 0x44), _mm256_shuffle_ps(t0, t2, 0xee),
                         _mm256_shuffle_ps(t1, t3, 0x44), _mm256_shuffle_ps(t1, t3, 0xee)};
-  float* rgba = fb.rgba_float.data() + i0 * 4;
+  float* rgba = fb.rgba_float.empty() ? nullptr : fb.rgba_float.data() + i0 * 4;
   auto* rgba8 = reinterpret_cast<__m256i_u*>(fb.rgba8.data() + i0 * 4);
   auto* writes = reinterpret_cast<__m256i_u*>(fb.writes.data() + i0);
   if (mask == 0xffu) {
-    _mm256_storeu_ps(rgba, _mm256_permute2f128_ps(px[0], px[1], 0x20));
-    _mm256_storeu_ps(rgba + 8, _mm256_permute2f128_ps(px[2], px[3], 0x20));
-    _mm256_storeu_ps(rgba + 16, _mm256_permute2f128_ps(px[0], px[1], 0x31));
-    _mm256_storeu_ps(rgba + 24, _mm256_permute2f128_ps(px[2], px[3], 0x31));
+    if (rgba) {
+      _mm256_storeu_ps(rgba, _mm256_permute2f128_ps(px[0], px[1], 0x20));
+      _mm256_storeu_ps(rgba + 8, _mm256_permute2f128_ps(px[2], px[3], 0x20));
+      _mm256_storeu_ps(rgba + 16, _mm256_permute2f128_ps(px[0], px[1], 0x31));
+      _mm256_storeu_ps(rgba + 24, _mm256_permute2f128_ps(px[2], px[3], 0x31));
+    }
     _mm256_storeu_si256(rgba8, bytes);
     _mm256_storeu_si256(writes, _mm256_add_epi32(_mm256_loadu_si256(writes), _mm256_set1_epi32(1)));
     return;
@@ -272,7 +275,7 @@ __attribute__((target("avx2,fma"))) void fragments_avx2(Framebuffer& fb, const R
   _mm256_maskstore_epi32(reinterpret_cast<int*>(rgba8), lanes, bytes);
   auto* w = reinterpret_cast<int*>(writes);
   _mm256_maskstore_epi32(w, lanes, _mm256_add_epi32(_mm256_maskload_epi32(w, lanes), _mm256_set1_epi32(1)));
-  for (; mask; mask &= mask - 1) {
+  for (; rgba && mask; mask &= mask - 1) {
     const int l = __builtin_ctz(mask);
     const __m256 v = px[l & 3];
     _mm_storeu_ps(rgba + 4 * l, l < 4 ? _mm256_castps256_ps128(v) : _mm256_extractf128_ps(v, 1));

@@ -521,3 +521,38 @@ TEST_CASE("points are squares of the point size around the vertex", "[raster][po
   CHECK(cover(2.0f, 5.4, 5.4) == std::array<int, 4>{4, 4, 5, 5});
   CHECK(cover(4.0f, 8.0, 8.0) == std::array<int, 4>{6, 6, 9, 9});
 }
+
+TEST_CASE("without float colours the framebuffer's RGBA8, depth and write counts are the same", "[raster][fill]") {
+  // Smooth, depth-tested, overlapping quads over partly covered rows (full and masked eight-pixel
+  // groups), drawn into a framebuffer that keeps its float colours and one that does not.
+  const int w = 37, h = 29;
+  Machine<Arithmetic::Float> gl(w, h);
+  Rasterizer<Arithmetic::Float> with(w, h, true), without(w, h, true, /*float_colors=*/false);
+  gl.viewport(0, 0, w, h);
+  gl.enable(GL_DEPTH_TEST, true);
+  fl::raster::ClearRequest clear;
+  clear.color = clear.depth = true;
+  with.clear(clear, fl::raster::RasterState{});
+  without.clear(clear, fl::raster::RasterState{});
+  for (int q = 0; q < 3; ++q) {
+    gl.begin(GL_QUADS);
+    const float o = 0.2f * float(q), z = 0.5f - 0.3f * float(q);
+    gl.color(Vec4f{1, o, 0, 1}), gl.vertex(-0.9 + o, -0.8, z, 1);
+    gl.color(Vec4f{0, 1, o, 1}), gl.vertex(0.7 + o, -0.9 + o, -z, 1);
+    gl.color(Vec4f{o, 0, 1, 1}), gl.vertex(0.8, 0.9, z, 1);
+    gl.color(Vec4f{1, 1, o, 1}), gl.vertex(-0.7, 0.6 - o, 0, 1);
+    std::optional<ProcessedDraw<Arithmetic::Float>> d;
+    gl.end(&d);
+    REQUIRE(d);
+    with.draw(*d, DrawPath::Immediate);
+    without.draw(*d, DrawPath::Immediate);
+  }
+  CHECK(without.framebuffer().rgba_float.empty());
+  CHECK(with.framebuffer().rgba_float.size() == std::size_t(w) * h * 4);
+  CHECK(with.framebuffer().rgba8 == without.framebuffer().rgba8);
+  CHECK(with.framebuffer().depth == without.framebuffer().depth);
+  CHECK(with.framebuffer().writes == without.framebuffer().writes);
+  std::size_t written = 0;
+  for (uint32_t n : with.framebuffer().writes) written += n;
+  CHECK(written > std::size_t(w) * h / 2);  // the quads cover much of the window, some pixels twice
+}

@@ -36,6 +36,7 @@ struct EngineOptions {
   bool rasterize = true;    // render frames (pixels)
   bool feedback = true;     // produce the feedback stream (the vertex diff); benchmarks turn it off
   bool keep_frames = true;  // keep a copy of each finished frame (benchmarks keep none)
+  bool float_colors = true; // keep each pixel's unquantised colour (OpenEXR output); off: RGBA8 only
   bool errors = true;       // log the GL error after every call
   uint32_t variations = 0;  // lighting::Variation bits; only to prove a known reference defect
   uint32_t deviations = 0;  // lighting::PeerDeviation bits; only the deviation-detection test

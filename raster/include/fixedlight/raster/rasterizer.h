@@ -19,11 +19,14 @@ struct Framebuffer {
   bool has_depth = false;
   std::vector<uint8_t> rgba8;      // width * height * 4
   std::vector<float> rgba_float;   // the colour each pixel was last written with, before quantisation
+                                   // (empty when not kept: see float_colors)
   std::vector<uint32_t> depth;     // 24-bit values, when has_depth
   std::vector<uint32_t> writes;    // fragments written per pixel since the last colour clear
   std::vector<uint8_t> background; // the RGBA8 value the last colour clear left (zero at first)
   Framebuffer() = default;
-  Framebuffer(int w, int h, bool depth_buffer);
+  // `float_colors`: keep rgba_float (what OpenEXR output shows); without it a fragment writes a
+  // third of the bytes, and nothing the RGBA8, depth and write counts hold changes.
+  Framebuffer(int w, int h, bool depth_buffer, bool float_colors = true);
   // What one framebuffer of this size holds, before allocating it.
   static constexpr std::size_t kBytesPerPixel = 4 + 4 * sizeof(float) + 2 * sizeof(uint32_t) + 4;
   static std::size_t bytes_for(int w, int h) { return std::size_t(w) * std::size_t(h) * kBytesPerPixel; }
@@ -35,7 +38,7 @@ template <Arithmetic A>
 class Rasterizer {
  public:
   using T = Scalar<A>;
-  Rasterizer(int width, int height, bool depth_buffer);
+  Rasterizer(int width, int height, bool depth_buffer, bool float_colors = true);
 
   // lighting::Variation bits the rasterizer reproduces (kLlvmpipeNineVertexTriangles); 0 normally.
   void set_variations(uint32_t v) { variations_ = v; }
