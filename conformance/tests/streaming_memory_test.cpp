@@ -1,5 +1,7 @@
 // A 10-million-vertex glDrawArrays renders with peak memory bounded by the scene's own arrays plus
-// the framebuffer and one chunk of the pipeline, not by a copy of the draw per stage.
+// the framebuffer and one chunk of the pipeline, not by a copy of the draw per stage: as
+// independent triangles, and as a strip and a fan, which stream in chunks of the draw module's
+// pieces (raster/draw_split.h).
 #include <catch2/catch.hpp>
 
 #include <algorithm>
@@ -50,9 +52,16 @@ glEnableClientState(GL_NORMAL_ARRAY);
 glVertexPointer(3, GL_FLOAT, 24, grid);
 glNormalPointer(GL_FLOAT, 24, grid + 3);
 glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-glDrawArrays(GL_TRIANGLES, 0, 10000002);
+DRAW
 glutSwapBuffers();
 )";
+
+// The scene with its one draw call.
+std::string scene_drawing(const std::string& draw) {
+  std::string text = kScene;
+  text.replace(text.find("DRAW"), 4, draw);
+  return text;
+}
 
 // Small triangles over the whole viewport, a cell each, with normals that vary across it.
 void fill_grid(fl::scenes::ArrayDecl& a) {
@@ -71,10 +80,10 @@ void fill_grid(fl::scenes::ArrayDecl& a) {
   }
 }
 
-}  // namespace
-
-TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuffer and one chunk", "[stream][memory]") {
-  fl::scenes::Scene scene = fl::scenes::parse_scene(kScene, "ten_million_vertices.scn");
+// Renders the scene with `draw` and checks the peak memory above its arrays; returns the chunks
+// streamed ahead of the last.
+void check_bounded(const std::string& draw, uint64_t min_chunks, std::size_t min_lit_pixels) {
+  fl::scenes::Scene scene = fl::scenes::parse_scene(scene_drawing(draw), "ten_million_vertices.scn");
   auto grid = std::find_if(scene.arrays.begin(), scene.arrays.end(), [](const auto& a) { return a.name == "grid"; });
   REQUIRE(grid != scene.arrays.end());
   fill_grid(*grid);
@@ -95,7 +104,7 @@ TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuf
 #endif
   if (!measure) {
     const auto run = fc::run_engine<Arithmetic::Float>(scene, options);
-    CHECK(run.lit_vertices == kVertices);
+    CHECK(run.lit_vertices >= kVertices - 2);
     WARN("peak memory not measured under AddressSanitizer");
     return;
   }
@@ -108,8 +117,10 @@ TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuf
   const std::size_t peak = peak_resident_bytes();
   REQUIRE(before > 0);
   REQUIRE(run.frames.size() == 1);
-  CHECK(run.lit_vertices == kVertices);
-  CHECK(run.streamed_chunks >= 70);  // 10M vertices in chunks of 32 batches of 4095
+  // Every vertex lit once, those shared across chunks (a strip's two, a fan's first) again.
+  CHECK(run.lit_vertices >= kVertices - 2);
+  CHECK(run.lit_vertices <= kVertices + 3 * run.streamed_chunks);
+  CHECK(run.streamed_chunks >= min_chunks);
 
   // Everything the run added on top of the scene: the framebuffer (colour and depth, and the kept
   // frame) and one chunk through every stage. A copy of the draw in any one stage would be at
@@ -117,16 +128,31 @@ TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuf
   const std::size_t extra = peak > before ? peak - before : 0;
   const std::size_t framebuffers = 3 * 512 * 512 * 8;
   const std::size_t bound = framebuffers + 96u * 1024 * 1024;
-  INFO("arrays " << arrays_bytes / 1048576 << " MB, peak above them " << extra / 1048576 << " MB, bound "
-                 << bound / 1048576 << " MB");
+  INFO(draw << ": arrays " << arrays_bytes / 1048576 << " MB, peak above them " << extra / 1048576 << " MB, bound "
+            << bound / 1048576 << " MB");
   CHECK(extra < bound);
   CHECK(extra < kVertices * 16);
 
-  // Something was drawn: each triangle is half a cell, and the cells tile the viewport.
+  // Something was drawn.
   const auto& px = run.frames[0].rgba8;
   std::size_t lit = 0;
   for (std::size_t i = 0; i < px.size(); i += 4) lit += px[i] != 0;
-  CHECK(lit > px.size() / 4 * 4 / 10);
-  WARN("10M-vertex draw: peak " << extra / 1048576 << " MB above its " << arrays_bytes / 1048576 << " MB of arrays, "
-                                << run.streamed_chunks << " chunks");
+  CHECK(lit >= min_lit_pixels);
+  WARN(draw << ": peak " << extra / 1048576 << " MB above its " << arrays_bytes / 1048576 << " MB of arrays, "
+            << run.streamed_chunks << " chunks");
+}
+
+}  // namespace
+
+TEST_CASE("a 10M-vertex draw renders in bounded memory: its arrays, the framebuffer and one chunk", "[stream][memory]") {
+  // Each triangle is half a cell, and the cells tile the viewport.
+  check_bounded("glDrawArrays(GL_TRIANGLES, 0, 10000002);", 70, 512 * 512 * 4 / 10);  // chunks of 32 pieces of 4095
+}
+
+TEST_CASE("a 10M-vertex strip and fan render in bounded memory too", "[stream][memory]") {
+  // The strip's triangles stay within a cell or two; chunks of 32 pieces of 4096, two apart.
+  check_bounded("glDrawArrays(GL_TRIANGLE_STRIP, 0, 10000002);", 70, 512 * 512 / 10);
+  // Every fan triangle runs from the first vertex across the grid: drawn into a 4x4 viewport, so
+  // that the time goes to the vertices, not to 10M long slivers. Chunks of 32 pieces of 1024.
+  check_bounded("glViewport(0, 0, 4, 4); glDrawArrays(GL_TRIANGLE_FAN, 0, 10000002);", 300, 4);
 }
