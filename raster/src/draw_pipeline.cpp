@@ -5,6 +5,8 @@
 #include <GL/gl.h>
 
 #include <cmath>
+#include <cstddef>
+#include <cstring>
 
 #include "fixedlight/lighting/fp_env.h"
 
@@ -69,6 +71,14 @@ T saturate(T x) {
 template <class T>
 Vec4<T> saturate4(const Vec4<T>& c) {
   return {saturate(c.x), saturate(c.y), saturate(c.z), saturate(c.w)};
+}
+
+// saturate over sixteen floats in a GCC vector: the same compares and choices lane by lane, in
+// whatever vector width the function it is inlined into is compiled for.
+using Floats16 = float __attribute__((vector_size(64)));
+[[gnu::always_inline]] inline void saturate16(Floats16& x) {
+  const Floats16 zero = {}, one = zero + 1.0f;
+  x = x > zero ? (x > one ? one : x) : zero;
 }
 
 template <class T>
@@ -153,9 +163,20 @@ template <Arithmetic A, bool kFused>
     v.clip = d.clip[i];
     v.clipmask = clip_mask(v.clip);
     v.window = v.clipmask == 0 ? window_of<T, kFused>(v.clip, vp) : Vec4<T>{};
-    for (int f = 0; f < 2; ++f) {
-      v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
-      v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
+    if constexpr (A == Arithmetic::Float) {
+      // The four colours at once: LitColor's primary[2], secondary[2] are PostVertex's color[2],
+      // secondary[2], sixteen floats each way (one AVX-512 register where the caller has it).
+      static_assert(offsetof(PostVertex<float>, secondary) == offsetof(PostVertex<float>, color) + 32);
+      static_assert(sizeof(lighting::LitColor<float>) == 64);
+      Floats16 c;
+      std::memcpy(&c, &d.lit[i], sizeof c);
+      if (clamp_colors) saturate16(c);
+      std::memcpy(static_cast<void*>(&v.color[0]), &c, sizeof c);
+    } else {
+      for (int f = 0; f < 2; ++f) {
+        v.color[f] = clamp_colors ? saturate4(d.lit[i].primary[f]) : d.lit[i].primary[f];
+        v.secondary[f] = clamp_colors ? saturate4(d.lit[i].secondary[f]) : d.lit[i].secondary[f];
+      }
     }
     v.edgeflag = true;
     v.color_stale = false;
@@ -165,11 +186,22 @@ template <Arithmetic A, bool kFused>
 
 #if defined(__x86_64__)
 // The fused viewport of an FMA CPU, compiled for FMA so that std::fma is one instruction rather
-// than a call into libm per coordinate (the same roundings either way).
+// than a call into libm per coordinate (the same roundings either way), and for AVX-512 where the
+// CPU has it (the colours in one register).
 __attribute__((target("fma"))) void post_range_fma(const ProcessedDraw<Arithmetic::Float>& d,
                                                    const ViewportTransform<float>& vp, bool clamp_colors,
                                                    PostVertex<float>* out, std::size_t begin, std::size_t end) {
   post_range<Arithmetic::Float, true>(d, vp, clamp_colors, out, begin, end);
+}
+__attribute__((target("fma,avx512f"))) void post_range_avx512(const ProcessedDraw<Arithmetic::Float>& d,
+                                                              const ViewportTransform<float>& vp, bool clamp_colors,
+                                                              PostVertex<float>* out, std::size_t begin,
+                                                              std::size_t end) {
+  post_range<Arithmetic::Float, true>(d, vp, clamp_colors, out, begin, end);
+}
+bool cpu_has_avx512f() {
+  static const bool has = __builtin_cpu_supports("avx512f");
+  return has;
 }
 #endif
 
@@ -183,7 +215,10 @@ void post_vertices_into(const ProcessedDraw<A>& d, int framebuffer_height, bool 
   parallel_for(d.size(), kVerticesPerThread, A == Arithmetic::Float, [&](std::size_t begin, std::size_t end) {
 #if defined(__x86_64__)
     if constexpr (A == Arithmetic::Float) {
-      if (fused_viewport && cpu_has_fma()) return post_range_fma(d, vp, clamp_colors, out.data(), begin, end);
+      if (fused_viewport && cpu_has_fma()) {
+        if (cpu_has_avx512f()) return post_range_avx512(d, vp, clamp_colors, out.data(), begin, end);
+        return post_range_fma(d, vp, clamp_colors, out.data(), begin, end);
+      }
     }
 #endif
     if (fused_viewport) post_range<A, true>(d, vp, clamp_colors, out.data(), begin, end);
