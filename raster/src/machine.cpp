@@ -752,14 +752,13 @@ std::vector<Segment> Machine<A>::stream_plan(uint32_t mode, std::size_t count, D
 template <Arithmetic A>
 template <class IndexOf>
 GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, const std::vector<Segment>& plan,
-                                  const IndexOf& index_of, std::optional<ProcessedDraw<A>>* out) {
+                                  const IndexOf& index_of, int lowest, int highest,
+                                  std::optional<ProcessedDraw<A>>* out) {
   // GL draws nothing when an element lies outside the bound arrays; the arrays' extents make the
-  // fetchable indices one interval, so the smallest and the largest index decide for all, before
-  // any chunk is drawn.
-  int lo = index_of(0), hi = lo;
-  for (std::size_t k = 1; k < count; ++k) lo = std::min(lo, index_of(k)), hi = std::max(hi, index_of(k));
+  // fetchable indices one interval, so the smallest and the largest index (the caller's) decide
+  // for all, before any chunk is drawn.
   PendingVertex probe{};
-  if (!fetch(lo, &probe) || !fetch(hi, &probe)) return GLError::NoError;
+  if (!fetch(lowest, &probe) || !fetch(highest, &probe)) return GLError::NoError;
   const uint64_t first_stream_index = next_stream_index_;
   std::vector<PendingVertex> verts;
   for (std::size_t g0 = 0; g0 < plan.size(); g0 += stream_batches_) {
@@ -772,8 +771,11 @@ GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, const std::v
     const uint32_t prefix = needs_first && begin != 0 ? 1 : 0;
     auto position = [&](std::size_t k) { return prefix && k == 0 ? std::size_t(0) : begin + k - prefix; };
     verts.resize(prefix + end - begin);
+    // fetch_all numbers the vertices from next_stream_index_ on: set so that each gets its number
+    // in the whole draw (the first vertex ahead of the chunk, its own).
+    next_stream_index_ = first_stream_index + begin - prefix;
     fetch_all(verts.size(), [&](std::size_t k) { return index_of(position(k)); }, verts.data());  // all inside
-    for (std::size_t k = 0; k < verts.size(); ++k) verts[k].stream_index = first_stream_index + position(k);
+    if (prefix) verts[0].stream_index = first_stream_index;
     std::optional<ProcessedDraw<A>> d;
     process(mode, verts, {lighting_.material}, 0, &d);
     d->segments.assign(plan.begin() + std::ptrdiff_t(g0), plan.begin() + std::ptrdiff_t(g1));
@@ -798,7 +800,8 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
   if (!vertex_array_.enabled) return GLError::NoError;
   if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays, 0); !plan.empty())
-    return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, out);
+    return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, first,
+                         first + count - 1, out);
   // GL 2.1 2.5: GL_OUT_OF_MEMORY, refused before allocating (a draw held whole: without a sink to
   // stream to; with one, long draws stream in bounded chunks above).
   if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;
@@ -833,7 +836,7 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   }
   const uint32_t limit = elements_piece_limit(uint32_t(isz), lo, hi, uint32_t(count));
   if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Elements, limit); !plan.empty())
-    return draw_streamed(mode, std::size_t(count), plan, index_of, out);
+    return draw_streamed(mode, std::size_t(count), plan, index_of, int(lo), int(hi), out);
   if (!held_draw_fits(std::size_t(count))) return GLError::OutOfMemory;  // as in draw_arrays
   std::vector<PendingVertex> verts(static_cast<std::size_t>(count));
   if (fetch_all(verts.size(), index_of, verts.data()) < verts.size()) return GLError::NoError;

@@ -285,7 +285,7 @@ class Machine {
   std::vector<Segment> stream_plan(uint32_t mode, std::size_t count, DrawPath path, uint32_t elements_limit) const;
   template <class IndexOf>
   GLError draw_streamed(uint32_t mode, std::size_t count, const std::vector<Segment>& plan, const IndexOf& index_of,
-                        std::optional<ProcessedDraw<A>>* out);
+                        int lowest, int highest, std::optional<ProcessedDraw<A>>* out);
   unsigned lighting_threads_ = 0;
   bool llvmpipe_program_ = false;
   uint64_t next_stream_index_ = 0;
