@@ -5,14 +5,13 @@
 
 #include <algorithm>
 
+#include "fixedlight/raster/raster_constants.h"
+
 namespace fl::raster {
 
-namespace {
-// The llvm middle end's max_vertices (draw_pt_fetch_shade_pipeline_llvm.c: at least 4096 after
-// its MAX2, whatever the vertex size) and vsplit's SEGMENT_SIZE (draw_pt_vsplit.c).
-constexpr uint32_t kMaxVertices = 4096;
-constexpr uint32_t kSegmentSize = 1024;
-}  // namespace
+static_assert(independent_primitive_vertices(GL_POINTS) == 1 && independent_primitive_vertices(GL_LINES) == 2 &&
+              independent_primitive_vertices(GL_TRIANGLES) == 3 && independent_primitive_vertices(GL_QUADS) == 4 &&
+              independent_primitive_vertices(GL_TRIANGLE_STRIP) == 0);  // raster_constants.h spells the enums
 
 PrimitiveShape primitive_shape(uint32_t mode) {
   switch (mode) {
@@ -39,7 +38,7 @@ uint32_t whole_primitive_vertices(uint32_t mode, uint32_t count) {
 
 uint32_t elements_piece_limit(uint32_t index_size, uint32_t min_index, uint32_t max_index, uint32_t count) {
   const bool direct = index_size == 2 && min_index == 0 && count > 0 && max_index - min_index <= count - 1;
-  return direct ? kMaxVertices : kSegmentSize;
+  return direct ? kPieceVertices : kSegmentVertices;
 }
 
 std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces,
@@ -48,15 +47,15 @@ std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bo
   if (count == 0) return {};
   const bool fan = mode == GL_TRIANGLE_FAN || mode == GL_POLYGON;
   const bool loop = mode == GL_LINE_LOOP;
-  const bool shared = mode != GL_POINTS && mode != GL_LINES && mode != GL_TRIANGLES && mode != GL_QUADS;
-  const uint32_t one_piece = path == DrawPath::Elements ? std::min(elements_limit, kMaxVertices) : kMaxVertices;
+  const bool shared = independent_primitive_vertices(mode) == 0;
+  const uint32_t one_piece = path == DrawPath::Elements ? std::min(elements_limit, kPieceVertices) : kPieceVertices;
   if (count <= one_piece || (path == DrawPath::Immediate && shared)) return {Segment{mode, 0, count, false, false, false, false, path}};
   // draw_split_tmp.h: pieces of `most` vertices, each next one starting `rollback` vertices
   // before the end of the last (the vertices its first primitive shares with the one before).
-  uint32_t most = kMaxVertices;
-  if (path == DrawPath::Elements) most = loop ? kSegmentSize - 1 : kSegmentSize;
-  else if (fan) most = kSegmentSize;
-  else if (loop) most = kSegmentSize - 1;
+  uint32_t most = kPieceVertices;
+  if (path == DrawPath::Elements) most = loop ? kSegmentVertices - 1 : kSegmentVertices;
+  else if (fan) most = kSegmentVertices;
+  else if (loop) most = kSegmentVertices - 1;
   const PrimitiveShape s = primitive_shape(mode);
   uint32_t piece = whole_primitive_vertices(mode, std::min(most, count));
   // "Flush an even number of triangles": never needed with these sizes, kept for the rule's sake.

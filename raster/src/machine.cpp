@@ -712,10 +712,6 @@ bool Machine<A>::held_draw_fits(std::size_t vertices) {
   return fits_in_memory(vertices * kBytesPerHeldVertex);
 }
 
-static_assert(independent_primitive_vertices(GL_POINTS) == 1 && independent_primitive_vertices(GL_LINES) == 2 &&
-              independent_primitive_vertices(GL_TRIANGLES) == 3 && independent_primitive_vertices(GL_QUADS) == 4 &&
-              independent_primitive_vertices(GL_TRIANGLE_STRIP) == 0);  // raster_constants.h spells the enums
-
 template <Arithmetic A>
 template <class IndexOf>
 std::size_t Machine<A>::fetch_all(std::size_t count, const IndexOf& index_of, PendingVertex* out) {
@@ -742,7 +738,7 @@ std::vector<Segment> Machine<A>::stream_plan(uint32_t mode, std::size_t count, D
                                             uint32_t elements_limit) const {
   if (!draw_sink_ || stream_batches_ == 0 || count > UINT32_MAX) return {};
   // Quick refusal: fewer vertices than one chunk's shortest segments cannot be split into chunks.
-  if (count <= std::size_t(stream_batches_) * 1023) return {};
+  if (count <= std::size_t(stream_batches_) * (kSegmentVertices - 1)) return {};
   std::vector<Segment> plan = split_draw(mode, static_cast<uint32_t>(count), path,
                                         (variations_ & lighting::kLlvmpipeSplitIndexedLoopChords) != 0, elements_limit);
   if (plan.size() <= stream_batches_) plan.clear();

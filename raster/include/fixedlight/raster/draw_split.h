@@ -15,6 +15,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "fixedlight/raster/raster_constants.h"
+
 namespace fl::raster {
 
 // How a draw reached the pipeline: it decides llvmpipe's quad split and whether its triangle-list
@@ -49,7 +51,7 @@ struct Segment {
 // indexed loop's pieces to be drawn as strips, so they stay GL_LINE_LOOP, and llvmpipe's setup
 // closes each piece it draws with a chord from its last vertex to its first. Off normally.
 std::vector<Segment> split_draw(uint32_t mode, uint32_t count, DrawPath path, bool indexed_loop_pieces = false,
-                                uint32_t elements_limit = 4096);
+                                uint32_t elements_limit = kPieceVertices);
 
 // The most indices llvmpipe's draw module takes as one piece of an indexed draw: 4096 when
 // vsplit_primitive's direct path applies (draw_pt_vsplit_tmp.h: 16-bit indices from 0 whose range

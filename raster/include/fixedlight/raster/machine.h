@@ -95,7 +95,7 @@ struct ProcessedDraw {
   // for a whole draw, whose segments follow from mode, size and path.
   std::vector<Segment> segments;
   // glDrawElements: the most indices the draw module takes as one piece (elements_piece_limit).
-  uint32_t elements_piece_limit = 4096;
+  uint32_t elements_piece_limit = kPieceVertices;
   std::shared_ptr<const DrawLightingInputs<A>> lighting_inputs;  // with Machine::set_keep_lighting_inputs
   std::size_t size() const { return clip.size(); }
 };

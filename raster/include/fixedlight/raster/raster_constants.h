@@ -35,9 +35,13 @@ inline constexpr float kColorMax = 255.0f;
 inline constexpr float kMaxLineWidth = 255.0f;
 inline constexpr float kMaxPointSize = 255.0f;
 
-// A draw is processed in batches of at most this many vertices (draw_pt fetch_pipeline's
-// max_vertices); whether a batch holds a clipped vertex decides how llvmpipe splits quads.
-inline constexpr uint32_t kBatchVertices = 4096;
+// The draw module's pieces of a draw (draw_split.h): at most this many vertices in one piece
+// (the llvm middle end's max_vertices: at least 4096 after its MAX2, whatever the vertex size,
+// draw_pt_fetch_shade_pipeline_llvm.c), and vsplit's SEGMENT_SIZE (draw_pt_vsplit.c), the
+// pieces of fans, polygons, loops and indexed draws. Whether a piece holds a clipped vertex
+// decides whether it goes through the clipper.
+inline constexpr uint32_t kPieceVertices = 4096;
+inline constexpr uint32_t kSegmentVertices = 1024;
 
 // The vertices of one primitive of an independent-primitive mode (points 1, lines 2, triangles
 // 3, quads 4); 0 for strips, fans, loops and polygons, whose primitives share vertices.
@@ -49,13 +53,6 @@ constexpr uint32_t independent_primitive_vertices(uint32_t mode) {
     case 0x0007: return 4;  // GL_QUADS
     default: return 0;
   }
-}
-
-// A batch of such a mode holds whole primitives: the most of them that fit in kBatchVertices;
-// 0 for the other modes, which the draw module takes as one batch.
-constexpr uint32_t batch_vertices(uint32_t mode) {
-  const uint32_t per = independent_primitive_vertices(mode);
-  return per ? (kBatchVertices / per) * per : 0;
 }
 
 // Whether llvmpipe's JIT fuses the viewport multiply-add here (it does when the CPU has FMA).
