@@ -200,7 +200,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   std::size_t failed = 0, defects = 0;
   const fc::RunSummary s = fc::run_scenes(scenes, o, [&](const fc::SceneComparison& c, std::size_t done, std::size_t total) {
     const std::string line = fmt::format("[{}/{}] {} ({}): {}", done, total, c.scene_name, fc::driver_name(c.driver),
-                                         fc::verdict_name(c.verdict));
+                                         fc::status_text(c));
     if (!terminal) {
       std::cout << line << "\n" << std::flush;
       return;

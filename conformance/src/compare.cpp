@@ -38,11 +38,72 @@ ComparisonFigures figures(const SceneComparison& c) {
     f.max_vertex_ulps = std::max(f.max_vertex_ulps, d.stats[q].max_ulps);
   }
   for (const PixelDiff& p : c.pixels) {
+    if (!p.comparable()) continue;
     f.pixels += p.pixels;
     f.identical_pixels += p.identical;
     f.max_lsb = std::max(f.max_lsb, p.max_lsb());
   }
   return f;
+}
+
+namespace {
+
+// The feedback stream without the draws of the given [first, end) marker ranges: their tokens are
+// dropped, their markers kept, so that both streams still line up.
+template <class T>
+std::vector<raster::FeedbackItem<T>> without_draws(const std::vector<raster::FeedbackItem<T>>& items,
+                                                   const std::vector<std::pair<uint32_t, uint32_t>>& ranges) {
+  if (ranges.empty()) return items;
+  std::vector<raster::FeedbackItem<T>> out;
+  out.reserve(items.size());
+  bool dropping = false;
+  for (const auto& item : items) {
+    if (item.token == raster::FeedbackToken::PassThrough) {
+      const auto marker = static_cast<uint32_t>(item.pass_through);
+      dropping = std::any_of(ranges.begin(), ranges.end(),
+                             [&](const auto& r) { return marker >= r.first && marker < r.second; });
+      out.push_back(item);
+    } else if (!dropping) {
+      out.push_back(item);
+    }
+  }
+  return out;
+}
+
+// GL errors are compared for the calls the engine models only.
+std::vector<ErrorMismatch> modelled_only(const scenes::Scene& scene, std::vector<ErrorMismatch> mismatches) {
+  std::erase_if(mismatches, [&](const ErrorMismatch& m) {
+    return m.call < scene.calls.size() && !scenes::is_modelled(scene.calls[m.call]);
+  });
+  return mismatches;
+}
+
+void mark_not_comparable(std::vector<PixelDiff>& pixels, const std::vector<SceneComparison::NotComparable>& frames) {
+  for (const SceneComparison::NotComparable& nc : frames)
+    if (nc.frame < static_cast<int>(pixels.size())) pixels[nc.frame].not_comparable = nc.uses;
+}
+
+}  // namespace
+
+std::string not_comparable_summary(const SceneComparison& c) {
+  if (c.not_comparable.empty()) return "";
+  std::string out = fmt::format("{} of {} frame{} not comparable (", c.not_comparable.size(), c.frames,
+                                c.frames == 1 ? "" : "s");
+  for (std::size_t i = 0; i < c.not_comparable.size(); ++i) {
+    const auto& nc = c.not_comparable[i];
+    out += fmt::format("{}frame {}: {}{}", i ? "; " : "", nc.frame, nc.uses, nc.vertices ? ", vertices too" : "");
+    if (i == 7 && c.not_comparable.size() > 9) {
+      out += fmt::format("; and {} more", c.not_comparable.size() - 8);
+      break;
+    }
+  }
+  return out + ")";
+}
+
+std::string status_text(const SceneComparison& c) {
+  std::string s(verdict_name(c.verdict));
+  if (!c.not_comparable.empty()) s += fmt::format(" ({}/{} frames not comparable)", c.not_comparable.size(), c.frames);
+  return s;
 }
 
 SceneComparison compare_scene(const std::filesystem::path& scene_file, const CompareOptions& options) {
@@ -98,8 +159,22 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, so);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
-  c.float_diff = diff_vertices(Arithmetic::Float, options.driver, fl32.feedback, ref.feedback);
-  c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, fl64.feedback, ref.feedback);
+  // Frames that drew with unmodelled state: named, and left out where it changes what is compared.
+  std::vector<std::pair<uint32_t, uint32_t>> excluded_draws;  // [first, end) markers of frames whose vertices differ
+  for (std::size_t k = 0; k < scene.frames.size(); ++k) {
+    const scenes::FrameComparability& fc = scene.frames[k];
+    if (fc.comparable()) continue;
+    std::string uses = "uses ";
+    for (std::size_t i = 0; i < fc.uses.size(); ++i) uses += (i ? ", " : "") + fc.uses[i];
+    c.not_comparable.push_back({static_cast<int>(k), uses, fc.vertices_too});
+    if (fc.vertices_too && k < fl32.log.frame_draws.size())
+      excluded_draws.emplace_back(k == 0 ? 0 : fl32.log.frame_draws[k - 1], fl32.log.frame_draws[k]);
+  }
+  for (const scenes::Call& call : scene.calls) c.unmodelled_calls += !scenes::is_modelled(call);
+  c.notes = scene.notes;
+  const auto compared = [&](const auto& items) { return without_draws(items, excluded_draws); };
+  c.float_diff = diff_vertices(Arithmetic::Float, options.driver, compared(fl32.feedback), compared(ref.feedback));
+  c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, compared(fl64.feedback), compared(ref.feedback));
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
     for (const auto& d : fl64.draws) {
@@ -114,7 +189,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.float_sums = diff_color_sums(options.driver, fl32.draws, ref.color_sums);
     c.spec_sums = diff_color_sums(options.driver, fl64.draws, ref.color_sums);
   }
-  c.error_mismatches = diff_errors(fl32.log.errors, ref.errors);
+  c.error_mismatches = modelled_only(scene, diff_errors(fl32.log.errors, ref.errors));
   // The rasterizer reproduces llvmpipe's rules; softpipe rasterizes differently, so pixels are
   // compared against llvmpipe only, from a float-mode run with llvmpipe's program arithmetic.
   const bool compare_pixels = options.driver == Driver::Llvmpipe;
@@ -123,8 +198,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   lo.feedback_pass_vbo = false;  // its pixels are compared with the render pass
   if (compare_pixels) {
     const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
-    c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, lp.feedback, ref.feedback);
+    c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lp.feedback), compared(ref.feedback));
     c.pixels = diff_frames(lp.frames, ref.frames);
+    mark_not_comparable(c.pixels, c.not_comparable);
     c.engine_frames = lp.frames.size();
     c.reference_frames = ref.frames.size();
     c.unmodelled_vbo_splits = lp.unmodelled_vbo_splits;
@@ -164,6 +240,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
+    // Never a silent pass: say what was not compared.
+    if (const std::string nc = not_comparable_summary(c); !nc.empty()) c.reason += "; " + nc;
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
     // Some defects are the reference's single-precision arithmetic itself: the float mode,
@@ -183,16 +261,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     EngineOptions with = eo;
     with.variations |= variation.bit;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
-    const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, quirk.feedback, ref.feedback);
+    const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
     const bool sums_ok = ref.color_sums.empty() || diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass();
-    const bool errors_ok = diff_errors(quirk.log.errors, ref.errors).empty();
+    const bool errors_ok = modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty();
     bool pixels_ok = true;
     if (compare_pixels) {
       with.llvmpipe_program = true;
       with.feedback_pass_vbo = false;
       const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
       pixels_ok = lq.frames.size() == ref.frames.size();
-      for (const PixelDiff& p : diff_frames(lq.frames, ref.frames)) pixels_ok = pixels_ok && p.pass();
+      std::vector<PixelDiff> qp = diff_frames(lq.frames, ref.frames);
+      mark_not_comparable(qp, c.not_comparable);
+      for (const PixelDiff& p : qp) pixels_ok = pixels_ok && p.pass();
     }
     if (qd.pass() && sums_ok && errors_ok && pixels_ok) {
       c.verdict = Verdict::KnownDefect;
@@ -308,8 +388,13 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
     os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
     return;
   }
-  os << fmt::format("GL errors: {} calls raised one in the reference; {} calls differ\n", c.calls_with_errors,
+  for (const scenes::SceneNote& n : c.notes) os << n.str() << "\n";
+  os << fmt::format("GL errors: {} calls raised one in the reference; {} calls differ", c.calls_with_errors,
                     c.error_mismatches.size());
+  if (c.unmodelled_calls)
+    os << fmt::format(" ({} calls of state fixedlight does not model are not compared)", c.unmodelled_calls);
+  os << "\n";
+  if (!c.not_comparable.empty()) os << "not comparable: " << not_comparable_summary(c) << "\n";
   os << fmt::format("vertices: {} compared ({} with an undefined reference colour)\n", c.float_diff.vertices,
                     c.float_diff.stale_colors);
   print_diff(os, "float", c.float_diff);
@@ -334,6 +419,11 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
     os << "pixels: not compared (the rasterizer reproduces llvmpipe, not softpipe)\n";
   }
   for (const PixelDiff& p : c.pixels) {
+    if (!p.comparable()) {
+      os << fmt::format("  frame {}: not comparable: {} (its pixels are not held to the bounds)\n", p.frame,
+                        p.not_comparable);
+      continue;
+    }
     os << fmt::format("  frame {}: {} pixels, {:.4f}% identical, {:.4f}% within 1 LSB, max diff r/g/b/a {}/{}/{}/{}, "
                       "coverage mismatches {:.4f}%\n",
                       p.frame, p.pixels, 100.0 * p.identical_share(), 100.0 * p.within_one_share(), p.max_diff[0],
@@ -416,7 +506,9 @@ nlohmann::json comparison_json(const SceneComparison& c) {
                      {"worst", {{"x", p.worst_x}, {"y", p.worst_y},
                                 {"engine", {p.worst_engine[0], p.worst_engine[1], p.worst_engine[2], p.worst_engine[3]}},
                                 {"reference", {p.worst_reference[0], p.worst_reference[1], p.worst_reference[2], p.worst_reference[3]}}}},
-                     {"pass", p.pass()}};
+                     {"pass", p.pass()},
+                     {"comparable", p.comparable()}};
+    if (!p.comparable()) f["not_comparable"] = p.not_comparable;
     if (p.has_depth)
       f["depth"] = {{"identical", p.depth_identical}, {"identical_share", p.depth_identical_share()},
                     {"max_diff", p.max_depth_diff}, {"worst", {{"x", p.worst_depth_x}, {"y", p.worst_depth_y},
@@ -425,6 +517,14 @@ nlohmann::json comparison_json(const SceneComparison& c) {
     j["pixels"].push_back(f);
   }
   if (c.defect) j["known_defect"] = c.defect->id;
+  j["not_comparable"] = nlohmann::json::array();
+  for (const auto& nc : c.not_comparable)
+    j["not_comparable"].push_back({{"frame", nc.frame}, {"uses", nc.uses}, {"vertices", nc.vertices}});
+  j["unmodelled_calls"] = c.unmodelled_calls;
+  j["notes"] = nlohmann::json::array();
+  for (const scenes::SceneNote& n : c.notes)
+    j["notes"].push_back({{"kind", n.kind}, {"names", n.names}, {"count", n.count}, {"first", n.first.str()},
+                          {"why", n.why}});
   j["lighting_keys"] = nlohmann::json::array();
   for (const auto& [key, draws] : c.lighting_keys) j["lighting_keys"].push_back({{"key", key}, {"draws", draws}});
   j["last_lighting_state"] = c.last_lighting_state;

@@ -199,6 +199,28 @@ int color_components(Fn fn) {
   }
 }
 
+// Which piece of unmodelled state a setter writes: the calls that write the same state (glFogf,
+// glFogi, glFogfv, glFogiv) share a family, and the leading enum arguments select within it.
+struct UnmodelledState {
+  Fn family;
+  int selectors;
+};
+UnmodelledState unmodelled_state(Fn fn) {
+  switch (fn) {
+    case Fn::Enable: case Fn::Disable: return {Fn::Enable, 1};
+    case Fn::Hint: return {fn, 1};
+    case Fn::Fogf: case Fn::Fogi: case Fn::Fogfv: case Fn::Fogiv: return {Fn::Fogf, 1};
+    case Fn::ClipPlane: return {fn, 1};
+    case Fn::BindTexture: return {fn, 1};
+    case Fn::TexEnvf: case Fn::TexEnvi: case Fn::TexEnvfv: case Fn::TexEnviv: return {Fn::TexEnvf, 2};
+    case Fn::TexParameterf: case Fn::TexParameteri: case Fn::TexParameterfv: case Fn::TexParameteriv:
+      return {Fn::TexParameterf, 2};
+    case Fn::TexGeni: case Fn::TexGenf: case Fn::TexGend: case Fn::TexGeniv: case Fn::TexGenfv: case Fn::TexGendv:
+      return {Fn::TexGeni, 2};
+    default: return {fn, 0};
+  }
+}
+
 }  // namespace
 
 template <Arithmetic A>
@@ -231,6 +253,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
       } else if (c.fn == Fn::ArrayElement) {
         if (m.normal_array().enabled) attribute(VboModel::kNormal, 3);
         if (m.color_array().enabled) attribute(VboModel::kColor, m.color_array().size);
+        if (texcoord_array_enabled_) attribute(VboModel::kTexCoord, texcoord_array_size_);
         if (inside && m.vertex_array().enabled) {
           attribute(VboModel::kPosition, m.vertex_array().size);
           vbo_.vertex();
@@ -325,7 +348,64 @@ void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster:
 }
 
 template <Arithmetic A>
+void EngineBackend<A>::unmodelled(const Call& c, const std::vector<ArrayDecl>& arrays) {
+  const bool inside = machine_.inside_begin_end();
+  const auto n = [&](int i) { return c.args[i].integer; };
+  switch (c.fn) {
+    case Fn::TexCoord1f: case Fn::TexCoord1d: case Fn::TexCoord1fv: case Fn::TexCoord1dv:
+    case Fn::TexCoord2f: case Fn::TexCoord2d: case Fn::TexCoord2fv: case Fn::TexCoord2dv:
+    case Fn::TexCoord3f: case Fn::TexCoord3d: case Fn::TexCoord3fv: case Fn::TexCoord3dv:
+    case Fn::TexCoord4f: case Fn::TexCoord4d: case Fn::TexCoord4fv: case Fn::TexCoord4dv: {
+      // vbo_attrib_tmp.h: a glTexCoordN call stores N components of VBO_ATTRIB_TEX0.
+      const int k = c.fn <= Fn::TexCoord4d ? 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1f)) % 4
+                                           : 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1fv)) % 4;
+      if (vbo_.attribute(VboModel::kTexCoord, k, inside)) flush_pending();
+      return;
+    }
+    // Client state: no flush (the engine models glEnableClientState the same way).
+    case Fn::EnableClientState: case Fn::DisableClientState:
+      if (!inside) texcoord_array_enabled_ = c.fn == Fn::EnableClientState;
+      return;
+    case Fn::TexCoordPointer:
+      if (!inside && n(0) >= 1 && n(0) <= 4) texcoord_array_size_ = static_cast<int>(n(0));
+      return;
+    case Fn::PixelStorei: case Fn::PixelStoref: return;
+    default: break;
+  }
+  if (inside) return;  // a state call inside glBegin/glEnd is GL_INVALID_OPERATION: no effect
+  // Setters flush vbo when the state they set changes (FLUSH_VERTICES after the early return);
+  // the state is keyed by the call and its selecting enums, the value is every argument and what
+  // its array holds. Image and deletion calls always flush.
+  bool changed = true;
+  if (c.fn != Fn::TexImage1D && c.fn != Fn::TexImage2D && c.fn != Fn::DeleteTextures &&
+      c.fn != Fn::DrawBuffer && c.fn != Fn::ReadBuffer && c.fn != Fn::PolygonStipple) {
+    const UnmodelledState st = unmodelled_state(c.fn);
+    std::vector<int64_t> key{static_cast<int64_t>(st.family)};
+    for (int i = 0; i < st.selectors; ++i) key.push_back(n(i));
+    std::vector<double> value;
+    value.push_back(c.fn == Fn::Disable ? 0.0 : 1.0);
+    for (int i = st.selectors; i < (c.fn == Fn::Enable || c.fn == Fn::Disable ? 0 : c.argc); ++i) {
+      const scenes::Arg& a = c.args[i];
+      if (a.kind == scenes::Arg::Kind::Array) {
+        const ArrayDecl& d = arrays.at(a.array);
+        for (std::size_t k = a.offset; k < d.count && k < a.offset + 16; ++k) value.push_back(d.value(k));
+      } else {
+        value.push_back(a.kind == scenes::Arg::Kind::Real ? a.real : static_cast<double>(a.integer));
+      }
+    }
+    auto [it, inserted] = unmodelled_state_.try_emplace(std::move(key), value);
+    changed = inserted ? !(c.fn == Fn::Disable) : it->second != value;
+    it->second = std::move(value);
+  }
+  if (changed) vbo_flush();
+}
+
+template <Arithmetic A>
 void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays) {
+  if (!scenes::is_modelled(c)) {
+    unmodelled(c, arrays);
+    return;
+  }
   auto& m = machine_;
   const auto n = [&](int i) { return c.args[i].integer; };
   const auto u = [&](int i) { return static_cast<uint32_t>(c.args[i].integer); };

@@ -92,7 +92,11 @@ void frames_html(std::string& out, const SceneComparison& c, const std::filesyst
     if (has_ref) figure(ref, "OSMesa (reference)");
     if (has_eng) figure(eng, "fixedlight (ours)");
     if (std::filesystem::exists(dir / heat)) figure(heat, "difference heatmap");
-    if (k < c.pixels.size()) {
+    if (k < c.pixels.size() && !c.pixels[k].comparable()) {
+      out += fmt::format("<p class=\"not-comparable\">Not comparable: {} (the engine does not model it; the "
+                         "pixels of this frame are shown, not held to the bounds).</p>\n",
+                         h(c.pixels[k].not_comparable));
+    } else if (k < c.pixels.size()) {
       const PixelDiff& p = c.pixels[k];
       out += fmt::format("<p>{} pixels: {:.4f}% identical, {:.4f}% within 1 LSB, max difference r/g/b/a {}/{}/{}/{} LSB, "
                          "coverage mismatches {:.4f}%.",
@@ -214,7 +218,7 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
                        css_class(c.verdict), h(anchor(c)), h(c.scene_name), driver_name(c.driver), f.vertices, f.pixels,
                        f.max_vertex_error,
                        f.pixels_compared() ? fmt::format("{:.4f}%", 100.0 * f.identical_share()) : "-",
-                       f.pixels_compared() ? fmt::format("{}", f.max_lsb) : "-", h(verdict_name(c.verdict)));
+                       f.pixels_compared() ? fmt::format("{}", f.max_lsb) : "-", h(status_text(c)));
   }
   out += "</tbody></table>\n";
 
@@ -264,6 +268,11 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
                          c.unmodelled_vbo_splits);
     out += "</p>\n";
     if (c.defect) out += "<p>Listed known reference defect: <b>" + h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
+    if (!c.notes.empty()) {
+      out += "<ul class=\"notes\">\n";
+      for (const scenes::SceneNote& n : c.notes) out += "<li>" + h(n.str()) + "</li>\n";
+      out += "</ul>\n";
+    }
     frames_html(out, c, dir);
     vertices_html(out, c);
     state_html(out, c);

@@ -47,11 +47,13 @@ void for_each_pixel_pair(const raster::Framebuffer& e, const Frame& r, F&& fn) {
 }  // namespace
 
 bool PixelDiff::pass() const {
+  if (!comparable()) return true;
   return identical_share() >= kPixelIdenticalShare.value && max_lsb() <= kPixelMaxLsb.value &&
          depth_identical_share() >= kDepthIdenticalShare.value && max_depth_diff <= kDepthMaxSteps.value;
 }
 
 std::string PixelDiff::verdict_line() const {
+  if (!comparable()) return "not comparable: " + not_comparable;
   return fmt::format("{:.4f}% pixels identical, max {} LSB, depth {:.4f}% identical (max {} steps)",
                      100.0 * identical_share(), max_lsb(), 100.0 * depth_identical_share(), max_depth_diff);
 }

@@ -132,6 +132,67 @@ class OsmesaBackend : public Backend {
       case Fn::Flush: glFlush(); break;
       case Fn::Finish: glFinish(); break;
       case Fn::glutSwapBuffers: glFlush(); break;  // GLUT's swap implies a flush
+      // Accepted, not modelled: replayed so that the reference draws what the program drew.
+      case Fn::Hint: glHint(u(0), u(1)); break;
+      case Fn::DrawBuffer: glDrawBuffer(u(0)); break;
+      case Fn::ReadBuffer: glReadBuffer(u(0)); break;
+      case Fn::PixelStorei: glPixelStorei(u(0), n(1)); break;
+      case Fn::PixelStoref: glPixelStoref(u(0), f(1)); break;
+      case Fn::TexCoord1f: glTexCoord1f(f(0)); break;
+      case Fn::TexCoord2f: glTexCoord2f(f(0), f(1)); break;
+      case Fn::TexCoord3f: glTexCoord3f(f(0), f(1), f(2)); break;
+      case Fn::TexCoord4f: glTexCoord4f(f(0), f(1), f(2), f(3)); break;
+      case Fn::TexCoord1d: glTexCoord1d(d(0)); break;
+      case Fn::TexCoord2d: glTexCoord2d(d(0), d(1)); break;
+      case Fn::TexCoord3d: glTexCoord3d(d(0), d(1), d(2)); break;
+      case Fn::TexCoord4d: glTexCoord4d(d(0), d(1), d(2), d(3)); break;
+      case Fn::TexCoord1fv: glTexCoord1fv(pf(0)); break;
+      case Fn::TexCoord2fv: glTexCoord2fv(pf(0)); break;
+      case Fn::TexCoord3fv: glTexCoord3fv(pf(0)); break;
+      case Fn::TexCoord4fv: glTexCoord4fv(pf(0)); break;
+      case Fn::TexCoord1dv: glTexCoord1dv(pd(0)); break;
+      case Fn::TexCoord2dv: glTexCoord2dv(pd(0)); break;
+      case Fn::TexCoord3dv: glTexCoord3dv(pd(0)); break;
+      case Fn::TexCoord4dv: glTexCoord4dv(pd(0)); break;
+      case Fn::TexCoordPointer: glTexCoordPointer(n(0), u(1), n(2), p(3)); break;
+      case Fn::BlendFunc: glBlendFunc(u(0), u(1)); break;
+      case Fn::AlphaFunc: glAlphaFunc(u(0), f(1)); break;
+      case Fn::Fogf: glFogf(u(0), f(1)); break;
+      case Fn::Fogi: glFogi(u(0), n(1)); break;
+      case Fn::Fogfv: glFogfv(u(0), pf(1)); break;
+      case Fn::Fogiv: glFogiv(u(0), pi(1)); break;
+      case Fn::LineStipple: glLineStipple(n(0), static_cast<GLushort>(c.args[1].integer)); break;
+      case Fn::PolygonStipple: glPolygonStipple(pub(0)); break;
+      case Fn::PolygonOffset: glPolygonOffset(f(0), f(1)); break;
+      case Fn::ColorMask:
+        glColorMask(static_cast<GLboolean>(n(0)), static_cast<GLboolean>(n(1)), static_cast<GLboolean>(n(2)),
+                    static_cast<GLboolean>(n(3)));
+        break;
+      case Fn::StencilFunc: glStencilFunc(u(0), n(1), u(2)); break;
+      case Fn::StencilOp: glStencilOp(u(0), u(1), u(2)); break;
+      case Fn::StencilMask: glStencilMask(u(0)); break;
+      case Fn::ClearStencil: glClearStencil(n(0)); break;
+      case Fn::Scissor: glScissor(n(0), n(1), n(2), n(3)); break;
+      case Fn::LogicOp: glLogicOp(u(0)); break;
+      case Fn::ClipPlane: glClipPlane(u(0), pd(1)); break;
+      case Fn::TexEnvf: glTexEnvf(u(0), u(1), f(2)); break;
+      case Fn::TexEnvi: glTexEnvi(u(0), u(1), n(2)); break;
+      case Fn::TexEnvfv: glTexEnvfv(u(0), u(1), pf(2)); break;
+      case Fn::TexEnviv: glTexEnviv(u(0), u(1), pi(2)); break;
+      case Fn::TexParameterf: glTexParameterf(u(0), u(1), f(2)); break;
+      case Fn::TexParameteri: glTexParameteri(u(0), u(1), n(2)); break;
+      case Fn::TexParameterfv: glTexParameterfv(u(0), u(1), pf(2)); break;
+      case Fn::TexParameteriv: glTexParameteriv(u(0), u(1), pi(2)); break;
+      case Fn::TexGeni: glTexGeni(u(0), u(1), n(2)); break;
+      case Fn::TexGenf: glTexGenf(u(0), u(1), f(2)); break;
+      case Fn::TexGend: glTexGend(u(0), u(1), d(2)); break;
+      case Fn::TexGeniv: glTexGeniv(u(0), u(1), pi(2)); break;
+      case Fn::TexGenfv: glTexGenfv(u(0), u(1), pf(2)); break;
+      case Fn::TexGendv: glTexGendv(u(0), u(1), pd(2)); break;
+      case Fn::BindTexture: glBindTexture(u(0), u(1)); break;
+      case Fn::DeleteTextures: glDeleteTextures(n(0), static_cast<const GLuint*>(p(1))); break;
+      case Fn::TexImage1D: glTexImage1D(u(0), n(1), n(2), n(3), n(4), u(5), u(6), p(7)); break;
+      case Fn::TexImage2D: glTexImage2D(u(0), n(1), n(2), n(3), n(4), n(5), u(6), u(7), p(8)); break;
       default: break;
     }
   }
@@ -227,7 +288,10 @@ class ColorSumBackend : public Backend {
         case Fn::Color3f: case Fn::Color3d: case Fn::Color3ub: case Fn::Color4f: case Fn::Color4d:
         case Fn::Color4ub: case Fn::Color3fv: case Fn::Color3dv: case Fn::Color3ubv: case Fn::Color4fv:
         case Fn::Color4dv: case Fn::Color4ubv: case Fn::Materialf: case Fn::Materiali: case Fn::Materialfv:
-        case Fn::Materialiv:
+        case Fn::Materialiv: case Fn::TexCoord1f: case Fn::TexCoord2f: case Fn::TexCoord3f: case Fn::TexCoord4f:
+        case Fn::TexCoord1d: case Fn::TexCoord2d: case Fn::TexCoord3d: case Fn::TexCoord4d: case Fn::TexCoord1fv:
+        case Fn::TexCoord2fv: case Fn::TexCoord3fv: case Fn::TexCoord4fv: case Fn::TexCoord1dv: case Fn::TexCoord2dv:
+        case Fn::TexCoord3dv: case Fn::TexCoord4dv:
           inner_.call(c, arrays);  // current attributes: the same outside Begin/End
           return;
         default:

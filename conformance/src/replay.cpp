@@ -99,8 +99,10 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
   bool inside_begin = false;
   std::size_t frame = 0;
   auto end_frames_at = [&](std::size_t calls_done) {
-    while (frame < scene.frame_ends.size() && scene.frame_ends[frame] == calls_done)
+    while (frame < scene.frame_ends.size() && scene.frame_ends[frame] == calls_done) {
+      log.frame_draws.push_back(log.draws);
       backend.end_frame(static_cast<int>(frame++));
+    }
   };
   auto marker = [&] {
     if (options.markers && !inside_begin) backend.pass_through(log.draws);

@@ -106,7 +106,7 @@ void print_summary(std::ostream& os, const RunSummary& s) {
     const std::string share = f.pixels_compared() ? fmt::format("{:.4f}%", 100.0 * f.identical_share()) : "-";
     const std::string lsb = f.pixels_compared() ? fmt::format("{}", f.max_lsb) : "-";
     os << fmt::format("{:<{}} {:<9} {:>8} {:>9} {:>11.3e} {:>10} {:>4}  {}\n", c.scene_name, w, driver_name(c.driver),
-                      f.vertices, f.pixels, f.max_vertex_error, share, lsb, verdict_name(c.verdict));
+                      f.vertices, f.pixels, f.max_vertex_error, share, lsb, status_text(c));
   }
   // The reasons, failures apart from the listed reference defects.
   auto list = [&](const char* title, auto keep) {
@@ -150,7 +150,7 @@ nlohmann::json summary_json(const RunSummary& s) {
 
 std::string junit_xml(const RunSummary& s) {
   struct Case {
-    std::string classname, name, failure, error, note;
+    std::string classname, name, failure, error, note, skipped;
     double seconds = 0.0;
   };
   std::vector<Case> cases;
@@ -159,14 +159,17 @@ std::string junit_xml(const RunSummary& s) {
     const std::string stem = std::filesystem::path(c.scene_name).stem().string();
     bool pixels_failed = false;
     for (const PixelDiff& p : c.pixels) pixels_failed = pixels_failed || !p.pass();
-    Case v{classname, stem + " vertices", "", "", "", c.reference_seconds + c.engine_seconds};
+    Case v{classname, stem + " vertices", "", "", "", "", c.reference_seconds + c.engine_seconds};
     if (c.verdict == Verdict::Error) v.error = c.reason;
     else if (c.verdict == Verdict::Fail && !pixels_failed) v.failure = c.reason;
     else if (c.verdict == Verdict::KnownDefect) v.note = "known reference defect: " + c.reason;
+    else if (const std::string nc = not_comparable_summary(c); !nc.empty()) v.note = nc;
     cases.push_back(v);
     for (const PixelDiff& p : c.pixels) {
-      Case f{classname, fmt::format("{} frame {}", stem, p.frame), "", "", "", 0.0};
-      if (!p.pass()) {
+      Case f{classname, fmt::format("{} frame {}", stem, p.frame), "", "", "", "", 0.0};
+      if (!p.comparable()) {
+        f.skipped = p.verdict_line();  // "not comparable: uses GL_TEXTURE_2D"
+      } else if (!p.pass()) {
         const std::string what = p.verdict_line();
         if (c.verdict == Verdict::KnownDefect) f.note = "known reference defect: " + what;
         else f.failure = what;
@@ -183,7 +186,7 @@ std::string junit_xml(const RunSummary& s) {
   for (const Case& k : cases) {
     xml += fmt::format("    <testcase classname=\"{}\" name=\"{}\" time=\"{:.3f}\"", escaped_markup(k.classname),
                        escaped_markup(k.name), k.seconds);
-    if (k.failure.empty() && k.error.empty() && k.note.empty()) {
+    if (k.failure.empty() && k.error.empty() && k.note.empty() && k.skipped.empty()) {
       xml += "/>\n";
       continue;
     }
@@ -191,6 +194,7 @@ std::string junit_xml(const RunSummary& s) {
     if (!k.failure.empty()) xml += fmt::format("      <failure message=\"{}\"/>\n", escaped_markup(k.failure));
     if (!k.error.empty()) xml += fmt::format("      <error message=\"{}\"/>\n", escaped_markup(k.error));
     if (!k.note.empty()) xml += fmt::format("      <system-out>{}</system-out>\n", escaped_markup(k.note));
+    if (!k.skipped.empty()) xml += fmt::format("      <skipped message=\"{}\"/>\n", escaped_markup(k.skipped));
     xml += "    </testcase>\n";
   }
   xml += "  </testsuite>\n</testsuites>\n";

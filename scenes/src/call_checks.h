@@ -4,6 +4,7 @@
 // Calls GL would reject with a GL error pass (they are recorded), but change no tracked state.
 #pragma once
 
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -17,6 +18,24 @@ struct ArgSite {
   SourceLocation where;
   std::string_view spelled;
 };
+
+// glPixelStore's GL_UNPACK_* state, for the sizes glTexImage reads.
+struct UnpackState {
+  int64_t alignment = 4, row_length = 0, skip_rows = 0, skip_pixels = 0;
+  void apply(int64_t pname, int64_t value);  // glPixelStore (other pnames change nothing here)
+};
+
+// What a glTexImage1D/2D call reads through its pixel pointer; nullopt when GL rejects it.
+struct ImageRead {
+  std::size_t values = 0;     // elements of `element`
+  ElementType element = ElementType::UByte;
+  std::size_t format_arg = 0, type_arg = 0;
+};
+std::optional<ImageRead> image_read(const Call& call, const UnpackState& unpack);
+
+// Values GL reads through the pointer of a vector call: fixed, or by pname (an invalid pname
+// reads nothing for the modelled calls, GL only records GL_INVALID_ENUM). glTexImage: image_read.
+int values_read(const FnInfo& info, const Call& call);
 
 class CallChecker {
  public:
@@ -41,6 +60,7 @@ class CallChecker {
   void check_not_modelled(const FnInfo& info, const Call& call, std::span<const ArgSite> sites) const;
   void check_pointer_types(const FnInfo& info, const Call& call, std::span<const ArgSite> sites) const;
   void check_read_length(const FnInfo& info, const Call& call, std::span<const ArgSite> sites) const;
+  void check_image(const FnInfo& info, const Call& call, std::span<const ArgSite> sites) const;
   void track_state(const FnInfo& info, const Call& call);
   void check_reads(const FnInfo& info, const Call& call, int64_t first, int64_t last) const;
   void check_binding(const FnInfo& info, const Call& call, const Binding& b, std::string_view array_name,
@@ -49,7 +69,8 @@ class CallChecker {
 
   const std::vector<ArrayDecl>& arrays_;
   bool in_begin_ = false;
-  Binding vertex_, normal_, color_;
+  Binding vertex_, normal_, color_, texcoord_;
+  UnpackState unpack_;
 };
 
 // The element type GL reads for a GL type enum (GL_FLOAT → Float), if it is one.

@@ -13,6 +13,8 @@ std::string_view param_spelling(Param p) {
     case Param::Int: return "GLint";
     case Param::Sizei: return "GLsizei";
     case Param::UByte: return "GLubyte";
+    case Param::UShort: return "GLushort";
+    case Param::UInt: return "GLuint";
     case Param::Float: return "GLfloat";
     case Param::ClampF: return "GLclampf";
     case Param::Double: return "GLdouble";
@@ -23,6 +25,7 @@ std::string_view param_spelling(Param p) {
     case Param::PtrFloat: return "const GLfloat *";
     case Param::PtrDouble: return "const GLdouble *";
     case Param::PtrInt: return "const GLint *";
+    case Param::PtrUInt: return "const GLuint *";
     case Param::PtrUByte: return "const GLubyte *";
     case Param::PtrVoid: return "const GLvoid *";
   }
@@ -33,7 +36,9 @@ Scalar param_scalar(Param p) {
   switch (p) {
     case Param::Enum:
     case Param::Bitfield:
+    case Param::UInt:
     case Param::CUInt: return Scalar::UInt;
+    case Param::UShort: return Scalar::UShort;
     case Param::Boolean:
     case Param::UByte: return Scalar::UChar;
     case Param::Int:
@@ -50,6 +55,7 @@ std::optional<ElementType> pointee(Param p) {
     case Param::PtrFloat: return ElementType::Float;
     case Param::PtrDouble: return ElementType::Double;
     case Param::PtrInt: return ElementType::Int;
+    case Param::PtrUInt: return ElementType::UInt;
     case Param::PtrUByte: return ElementType::UByte;
     default: return std::nullopt;
   }
@@ -61,7 +67,8 @@ using P = ParamInfo;
 using D = Domain;
 constexpr Param E = Param::Enum, F = Param::Float, Dbl = Param::Double, I = Param::Int, Pf = Param::PtrFloat,
                 Pd = Param::PtrDouble, Pi = Param::PtrInt, Pub = Param::PtrUByte, Pv = Param::PtrVoid,
-                Ub = Param::UByte;
+                Ub = Param::UByte, Ui = Param::UInt, Sz = Param::Sizei, Pui = Param::PtrUInt;
+constexpr uint8_t U = kUnmodelled;
 
 constexpr FnInfo fn(std::string_view name, Fn f, std::initializer_list<ParamInfo> params, uint8_t reads = 0,
                     uint8_t flags = 0) {
@@ -178,6 +185,71 @@ constexpr std::array kCalls = {
     // frame ends
     fn("glFlush", Fn::Flush, {}, 0, kEndsFrame),
     fn("glFinish", Fn::Finish, {}, 0, kEndsFrame),
+    // accepted, not modelled
+    fn("glHint", Fn::Hint, {P{E, "target"}, P{E, "mode"}}, 0, U),
+    fn("glDrawBuffer", Fn::DrawBuffer, {P{E, "mode"}}, 0, U),
+    fn("glReadBuffer", Fn::ReadBuffer, {P{E, "mode"}}, 0, U),
+    fn("glPixelStorei", Fn::PixelStorei, {P{E, "pname"}, P{I, "param"}}, 0, U),
+    fn("glPixelStoref", Fn::PixelStoref, {P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glTexCoord1f", Fn::TexCoord1f, {P{F, "s"}}, 0, U),
+    fn("glTexCoord2f", Fn::TexCoord2f, {P{F, "s"}, P{F, "t"}}, 0, U),
+    fn("glTexCoord3f", Fn::TexCoord3f, {P{F, "s"}, P{F, "t"}, P{F, "r"}}, 0, U),
+    fn("glTexCoord4f", Fn::TexCoord4f, {P{F, "s"}, P{F, "t"}, P{F, "r"}, P{F, "q"}}, 0, U),
+    fn("glTexCoord1d", Fn::TexCoord1d, {P{Dbl, "s"}}, 0, U),
+    fn("glTexCoord2d", Fn::TexCoord2d, {P{Dbl, "s"}, P{Dbl, "t"}}, 0, U),
+    fn("glTexCoord3d", Fn::TexCoord3d, {P{Dbl, "s"}, P{Dbl, "t"}, P{Dbl, "r"}}, 0, U),
+    fn("glTexCoord4d", Fn::TexCoord4d, {P{Dbl, "s"}, P{Dbl, "t"}, P{Dbl, "r"}, P{Dbl, "q"}}, 0, U),
+    fn("glTexCoord1fv", Fn::TexCoord1fv, {P{Pf, "v"}}, 1, U),
+    fn("glTexCoord2fv", Fn::TexCoord2fv, {P{Pf, "v"}}, 2, U),
+    fn("glTexCoord3fv", Fn::TexCoord3fv, {P{Pf, "v"}}, 3, U),
+    fn("glTexCoord4fv", Fn::TexCoord4fv, {P{Pf, "v"}}, 4, U),
+    fn("glTexCoord1dv", Fn::TexCoord1dv, {P{Pd, "v"}}, 1, U),
+    fn("glTexCoord2dv", Fn::TexCoord2dv, {P{Pd, "v"}}, 2, U),
+    fn("glTexCoord3dv", Fn::TexCoord3dv, {P{Pd, "v"}}, 3, U),
+    fn("glTexCoord4dv", Fn::TexCoord4dv, {P{Pd, "v"}}, 4, U),
+    fn("glTexCoordPointer", Fn::TexCoordPointer,
+       {P{I, "size", D::TexCoordSize}, P{E, "type", D::VertexType}, P{Sz, "stride", D::Stride}, P{Pv, "ptr"}}, 0, U),
+    fn("glBlendFunc", Fn::BlendFunc, {P{E, "sfactor"}, P{E, "dfactor"}}, 0, U),
+    fn("glAlphaFunc", Fn::AlphaFunc, {P{E, "func"}, P{Param::ClampF, "ref"}}, 0, U),
+    fn("glFogf", Fn::Fogf, {P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glFogi", Fn::Fogi, {P{E, "pname"}, P{I, "param"}}, 0, U),
+    fn("glFogfv", Fn::Fogfv, {P{E, "pname"}, P{Pf, "params"}}, 0, U),
+    fn("glFogiv", Fn::Fogiv, {P{E, "pname"}, P{Pi, "params"}}, 0, U),
+    fn("glLineStipple", Fn::LineStipple, {P{I, "factor"}, P{Param::UShort, "pattern"}}, 0, U),
+    fn("glPolygonStipple", Fn::PolygonStipple, {P{Pub, "mask"}}, 128, U),
+    fn("glPolygonOffset", Fn::PolygonOffset, {P{F, "factor"}, P{F, "units"}}, 0, U),
+    fn("glColorMask", Fn::ColorMask,
+       {P{Param::Boolean, "red"}, P{Param::Boolean, "green"}, P{Param::Boolean, "blue"}, P{Param::Boolean, "alpha"}},
+       0, U),
+    fn("glStencilFunc", Fn::StencilFunc, {P{E, "func"}, P{I, "ref"}, P{Ui, "mask"}}, 0, U),
+    fn("glStencilOp", Fn::StencilOp, {P{E, "fail"}, P{E, "zfail"}, P{E, "zpass"}}, 0, U),
+    fn("glStencilMask", Fn::StencilMask, {P{Ui, "mask"}}, 0, U),
+    fn("glClearStencil", Fn::ClearStencil, {P{I, "s"}}, 0, U),
+    fn("glScissor", Fn::Scissor, {P{I, "x"}, P{I, "y"}, P{Sz, "width"}, P{Sz, "height"}}, 0, U),
+    fn("glLogicOp", Fn::LogicOp, {P{E, "opcode"}}, 0, U),
+    fn("glClipPlane", Fn::ClipPlane, {P{E, "plane"}, P{Pd, "equation"}}, 4, U),
+    fn("glTexEnvf", Fn::TexEnvf, {P{E, "target"}, P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glTexEnvi", Fn::TexEnvi, {P{E, "target"}, P{E, "pname"}, P{I, "param"}}, 0, U),
+    fn("glTexEnvfv", Fn::TexEnvfv, {P{E, "target"}, P{E, "pname"}, P{Pf, "params"}}, 0, U),
+    fn("glTexEnviv", Fn::TexEnviv, {P{E, "target"}, P{E, "pname"}, P{Pi, "params"}}, 0, U),
+    fn("glTexParameterf", Fn::TexParameterf, {P{E, "target"}, P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glTexParameteri", Fn::TexParameteri, {P{E, "target"}, P{E, "pname"}, P{I, "param"}}, 0, U),
+    fn("glTexParameterfv", Fn::TexParameterfv, {P{E, "target"}, P{E, "pname"}, P{Pf, "params"}}, 0, U),
+    fn("glTexParameteriv", Fn::TexParameteriv, {P{E, "target"}, P{E, "pname"}, P{Pi, "params"}}, 0, U),
+    fn("glTexGeni", Fn::TexGeni, {P{E, "coord"}, P{E, "pname"}, P{I, "param"}}, 0, U),
+    fn("glTexGenf", Fn::TexGenf, {P{E, "coord"}, P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glTexGend", Fn::TexGend, {P{E, "coord"}, P{E, "pname"}, P{Dbl, "param"}}, 0, U),
+    fn("glTexGeniv", Fn::TexGeniv, {P{E, "coord"}, P{E, "pname"}, P{Pi, "params"}}, 0, U),
+    fn("glTexGenfv", Fn::TexGenfv, {P{E, "coord"}, P{E, "pname"}, P{Pf, "params"}}, 0, U),
+    fn("glTexGendv", Fn::TexGendv, {P{E, "coord"}, P{E, "pname"}, P{Pd, "params"}}, 0, U),
+    fn("glBindTexture", Fn::BindTexture, {P{E, "target"}, P{Ui, "texture"}}, 0, U),
+    fn("glDeleteTextures", Fn::DeleteTextures, {P{Sz, "n"}, P{Pui, "textures"}}, 0, U),
+    fn("glTexImage1D", Fn::TexImage1D,
+       {P{E, "target"}, P{I, "level"}, P{I, "internalFormat"}, P{Sz, "width"}, P{I, "border"}, P{E, "format"},
+        P{E, "type"}, P{Pv, "pixels"}}, 0, U),
+    fn("glTexImage2D", Fn::TexImage2D,
+       {P{E, "target"}, P{I, "level"}, P{I, "internalFormat"}, P{Sz, "width"}, P{Sz, "height"}, P{I, "border"},
+        P{E, "format"}, P{E, "type"}, P{Pv, "pixels"}}, 0, U),
     // GLUT
     fn("glutInitWindowSize", Fn::glutInitWindowSize, {P{Param::CInt, "width"}, P{Param::CInt, "height"}}, 0,
        kGlutInit),

@@ -17,9 +17,9 @@ namespace fl::scenes::detail {
 // A parameter's C type. GL typedefs are kept apart from the C types they name (GLclampf vs GLfloat,
 // int vs GLint) only so that messages quote the prototype.
 enum class Param : uint8_t {
-  Enum, Bitfield, Boolean, Int, Sizei, UByte, Float, ClampF, Double, ClampD,
+  Enum, Bitfield, Boolean, Int, Sizei, UByte, UShort, UInt, Float, ClampF, Double, ClampD,
   CInt, CUInt, CDouble,                                   // GLUT's plain C parameters
-  PtrFloat, PtrDouble, PtrInt, PtrUByte, PtrVoid,         // const GLfloat *, ..., const GLvoid *
+  PtrFloat, PtrDouble, PtrInt, PtrUInt, PtrUByte, PtrVoid,  // const GLfloat *, ..., const GLvoid *
 };
 
 constexpr bool is_pointer(Param p) { return p >= Param::PtrFloat; }
@@ -38,6 +38,7 @@ enum CallFlags : uint8_t {
   kEndsFrame = 2,   // glutSwapBuffers, glFlush, glFinish
   kGlutInit = 4,    // glutInitWindowSize, glutInitDisplayMode: configure the Scene, not recorded
   kGlutShape = 8,   // glutSolidSphere, ...: binds GLUT's own vertex and normal arrays
+  kUnmodelled = 16, // accepted, not modelled: the engine ignores it (unmodelled.h says what it can change)
 };
 
 struct FnInfo {

@@ -45,8 +45,9 @@ constexpr EnumName kCapabilities[] = {
     {0x0B44, "GL_CULL_FACE"},      {0x0B71, "GL_DEPTH_TEST"}, {0x0BD0, "GL_DITHER"},
 };
 
-// Every other capability Mesa's glEnable accepts.
-constexpr EnumName kCapabilitiesNotModelled[] = {
+// Capabilities Mesa's glEnable accepts that fixedlight does not model but accepts (unmodelled.cpp
+// says what each can change).
+constexpr EnumName kCapabilitiesAccepted[] = {
     {0x0B10, "GL_POINT_SMOOTH"}, {0x0B20, "GL_LINE_SMOOTH"}, {0x0B24, "GL_LINE_STIPPLE"},
     {0x0B41, "GL_POLYGON_SMOOTH"}, {0x0B42, "GL_POLYGON_STIPPLE"}, {0x0B60, "GL_FOG"},
     {0x0B90, "GL_STENCIL_TEST"}, {0x0BC0, "GL_ALPHA_TEST"}, {0x0BE2, "GL_BLEND"},
@@ -67,28 +68,35 @@ constexpr EnumName kCapabilitiesNotModelled[] = {
     {0x3003, "GL_CLIP_PLANE3"}, {0x3004, "GL_CLIP_PLANE4"}, {0x3005, "GL_CLIP_PLANE5"},
     {0x3006, "GL_CLIP_DISTANCE6"}, {0x3007, "GL_CLIP_DISTANCE7"},
     {0x8037, "GL_POLYGON_OFFSET_FILL"}, {0x806F, "GL_TEXTURE_3D"},
-    {0x8074, "GL_VERTEX_ARRAY"}, {0x8075, "GL_NORMAL_ARRAY"}, {0x8076, "GL_COLOR_ARRAY"},
-    {0x8077, "GL_INDEX_ARRAY"}, {0x8078, "GL_TEXTURE_COORD_ARRAY"}, {0x8079, "GL_EDGE_FLAG_ARRAY"},
     {0x809D, "GL_MULTISAMPLE"}, {0x809E, "GL_SAMPLE_ALPHA_TO_COVERAGE"},
     {0x809F, "GL_SAMPLE_ALPHA_TO_ONE"}, {0x80A0, "GL_SAMPLE_COVERAGE"},
-    {0x80AB, "GL_SAMPLE_COVERAGE_INVERT"}, {0x8242, "GL_DEBUG_OUTPUT_SYNCHRONOUS"},
-    {0x8457, "GL_FOG_COORD_ARRAY"}, {0x8458, "GL_COLOR_SUM"}, {0x845E, "GL_SECONDARY_COLOR_ARRAY"},
-    {0x84F5, "GL_TEXTURE_RECTANGLE"}, {0x8513, "GL_TEXTURE_CUBE_MAP"},
-    {0x8620, "GL_VERTEX_PROGRAM_ARB"}, {0x8642, "GL_PROGRAM_POINT_SIZE"},
-    {0x8643, "GL_VERTEX_PROGRAM_TWO_SIDE"}, {0x864F, "GL_DEPTH_CLAMP"},
-    {0x8804, "GL_FRAGMENT_PROGRAM_ARB"}, {0x884F, "GL_TEXTURE_CUBE_MAP_SEAMLESS"},
+    {0x8242, "GL_DEBUG_OUTPUT_SYNCHRONOUS"},
+    {0x8458, "GL_COLOR_SUM"}, {0x84F5, "GL_TEXTURE_RECTANGLE"}, {0x8513, "GL_TEXTURE_CUBE_MAP"},
+    {0x8642, "GL_PROGRAM_POINT_SIZE"}, {0x864F, "GL_DEPTH_CLAMP"},
+    {0x884F, "GL_TEXTURE_CUBE_MAP_SEAMLESS"},
     {0x8861, "GL_POINT_SPRITE"}, {0x8910, "GL_STENCIL_TEST_TWO_SIDE_EXT"},
-    {0x8920, "GL_FRAGMENT_SHADER_ATI"}, {0x8C36, "GL_SAMPLE_SHADING"},
-    {0x8C89, "GL_RASTERIZER_DISCARD"}, {0x8D69, "GL_PRIMITIVE_RESTART_FIXED_INDEX"},
-    {0x8DB9, "GL_FRAMEBUFFER_SRGB"}, {0x8E51, "GL_SAMPLE_MASK"}, {0x8F9D, "GL_PRIMITIVE_RESTART"},
+    {0x8C36, "GL_SAMPLE_SHADING"}, {0x8DB9, "GL_FRAMEBUFFER_SRGB"}, {0x8E51, "GL_SAMPLE_MASK"},
     {0x9285, "GL_BLEND_ADVANCED_COHERENT_KHR"}, {0x92E0, "GL_DEBUG_OUTPUT"},
-    {0x19262, "GL_RASTER_POSITION_UNCLIPPED_IBM"},
+};
+
+// Every other capability Mesa's glEnable accepts: they change what the engine models (the
+// clipper, the vertex program, primitive assembly), so a scene using them is rejected.
+constexpr EnumName kCapabilitiesNotModelled[] = {
+    {0x80AB, "GL_SAMPLE_COVERAGE_INVERT"},
+    {0x8074, "GL_VERTEX_ARRAY"}, {0x8075, "GL_NORMAL_ARRAY"}, {0x8076, "GL_COLOR_ARRAY"},
+    {0x8077, "GL_INDEX_ARRAY"}, {0x8078, "GL_TEXTURE_COORD_ARRAY"}, {0x8079, "GL_EDGE_FLAG_ARRAY"},
+    {0x8457, "GL_FOG_COORD_ARRAY"}, {0x845E, "GL_SECONDARY_COLOR_ARRAY"},
+    {0x8620, "GL_VERTEX_PROGRAM_ARB"}, {0x8643, "GL_VERTEX_PROGRAM_TWO_SIDE"},
+    {0x8804, "GL_FRAGMENT_PROGRAM_ARB"}, {0x8920, "GL_FRAGMENT_SHADER_ATI"},
+    {0x8C89, "GL_RASTERIZER_DISCARD"}, {0x8D69, "GL_PRIMITIVE_RESTART_FIXED_INDEX"},
+    {0x8F9D, "GL_PRIMITIVE_RESTART"}, {0x19262, "GL_RASTER_POSITION_UNCLIPPED_IBM"},
 };
 
 constexpr EnumName kClientStates[] = {
     {0x8074, "GL_VERTEX_ARRAY"}, {0x8075, "GL_NORMAL_ARRAY"}, {0x8076, "GL_COLOR_ARRAY"}};
+constexpr EnumName kClientStatesAccepted[] = {{0x8078, "GL_TEXTURE_COORD_ARRAY"}};
 constexpr EnumName kClientStatesNotModelled[] = {
-    {0x8077, "GL_INDEX_ARRAY"},     {0x8078, "GL_TEXTURE_COORD_ARRAY"},
+    {0x8077, "GL_INDEX_ARRAY"},
     {0x8079, "GL_EDGE_FLAG_ARRAY"}, {0x8457, "GL_FOG_COORD_ARRAY"},
     {0x845E, "GL_SECONDARY_COLOR_ARRAY"}, {0x8558, "GL_PRIMITIVE_RESTART_NV"},
 };
@@ -151,6 +159,7 @@ struct DomainTables {
   std::span<const EnumName> modelled;
   std::span<const EnumName> not_modelled;
   std::string_view note;
+  std::span<const EnumName> accepted = {};
 };
 
 DomainTables tables(Domain d) {
@@ -165,10 +174,14 @@ DomainTables tables(Domain d) {
     case Domain::Capability:
       return {kCapabilities, kCapabilitiesNotModelled,
               "it models GL_LIGHTING, GL_LIGHT0..GL_LIGHT7, GL_NORMALIZE, GL_RESCALE_NORMAL, "
-              "GL_COLOR_MATERIAL, GL_CULL_FACE, GL_DEPTH_TEST and GL_DITHER"};
+              "GL_COLOR_MATERIAL, GL_CULL_FACE, GL_DEPTH_TEST and GL_DITHER, and accepts texturing, fog, "
+              "blending and the other per-fragment operations, user clip planes and evaluator switches",
+              kCapabilitiesAccepted};
     case Domain::ClientState:
       return {kClientStates, kClientStatesNotModelled,
-              "it models GL_VERTEX_ARRAY, GL_NORMAL_ARRAY and GL_COLOR_ARRAY"};
+              "it models GL_VERTEX_ARRAY, GL_NORMAL_ARRAY and GL_COLOR_ARRAY, and accepts "
+              "GL_TEXTURE_COORD_ARRAY",
+              kClientStatesAccepted};
     case Domain::ShadeModel: return {kShadeModels, {}, {}};
     case Domain::FrontFace: return {kFrontFaces, {}, {}};
     case Domain::PolygonMode: return {kPolygonModes, {}, {}};
@@ -186,6 +199,7 @@ DomainTables tables(Domain d) {
       return {kColorTypes, kArrayTypesNotModelled, "colour arrays may have any of the eight C element types"};
     case Domain::IndexType: return {kIndexTypes, {}, {}};
     case Domain::VertexSize: return {};
+    case Domain::TexCoordSize: return {};
     case Domain::ColorSize: return {{}, kColorSizesNotModelled, "colour arrays have size 3 or 4"};
     case Domain::Stride: return {};
     case Domain::ClearMask:
@@ -205,6 +219,7 @@ const EnumName* find(std::span<const EnumName> names, int64_t value) {
 
 std::span<const EnumName> modelled_values(Domain d) { return tables(d).modelled; }
 std::span<const EnumName> not_modelled_values(Domain d) { return tables(d).not_modelled; }
+std::span<const EnumName> accepted_values(Domain d) { return tables(d).accepted; }
 
 Classification classify(Domain d, int64_t value) {
   const DomainTables t = tables(d);
@@ -212,6 +227,8 @@ Classification classify(Domain d, int64_t value) {
     case Domain::None: return {Support::Modelled, {}, {}};
     case Domain::VertexSize:
       return {value >= 2 && value <= 4 ? Support::Modelled : Support::Invalid, {}, {}};
+    case Domain::TexCoordSize:
+      return {value >= 1 && value <= 4 ? Support::Accepted : Support::Invalid, {}, {}};
     case Domain::ColorSize:
       if (value == 3 || value == 4) return {Support::Modelled, {}, {}};
       break;  // GL_BGRA below
@@ -235,6 +252,7 @@ Classification classify(Domain d, int64_t value) {
     default: break;
   }
   if (const EnumName* n = find(t.modelled, value)) return {Support::Modelled, n->name, {}};
+  if (const EnumName* n = find(t.accepted, value)) return {Support::Accepted, n->name, {}};
   if (const EnumName* n = find(t.not_modelled, value)) return {Support::NotModelled, n->name, t.note};
   return {Support::Invalid, {}, {}};
 }

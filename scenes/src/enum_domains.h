@@ -1,5 +1,8 @@
-// Which values each enum parameter accepts, split three ways:
+// Which values each enum parameter accepts, split four ways:
 //  - modelled: fixedlight implements it;
+//  - accepted: GL accepts it and fixedlight does not model it, but accepts it all the same
+//    (unmodelled.h): the reference replays it, the engine ignores it, and what it can change is
+//    known (nothing that is compared, or the pixels of the frames that draw with it);
 //  - not modelled: GL (Mesa's compatibility profile, which fixedlight is compared against) accepts it
 //    but fixedlight does not implement it, so a scene using it is rejected at parse time;
 //  - anything else: GL rejects it with a GL error, so the call is recorded and replayed, and both
@@ -36,6 +39,7 @@ enum class Domain : uint8_t {
   ColorType,
   IndexType,
   VertexSize,         // glVertexPointer size: 2, 3, 4
+  TexCoordSize,       // glTexCoordPointer size: 1..4
   ColorSize,          // glColorPointer size: 3, 4 (GL_BGRA not modelled)
   Stride,             // gl*Pointer stride: 0..2048 (Mesa's GL_MAX_VERTEX_ATTRIB_STRIDE)
   ClearMask,          // glClear bits
@@ -46,19 +50,22 @@ struct EnumName {
   std::string_view name;
 };
 
-enum class Support : uint8_t { Modelled, NotModelled, Invalid };
+enum class Support : uint8_t { Modelled, Accepted, NotModelled, Invalid };
 
 struct Classification {
   Support support = Support::Invalid;
   std::string_view name;  // the value's name in this domain, when it has one
   std::string_view note;  // for NotModelled: what fixedlight models instead, or a hint
 };
+// Modelled or accepted: the scene may use it.
+inline bool usable(Support s) { return s == Support::Modelled || s == Support::Accepted; }
 
 Classification classify(Domain domain, int64_t value);
 
 // The named values of a domain, for tests and documentation.
 std::span<const EnumName> modelled_values(Domain domain);
 std::span<const EnumName> not_modelled_values(Domain domain);
+std::span<const EnumName> accepted_values(Domain domain);
 
 constexpr int kMaxStride = 2048;
 

@@ -17,6 +17,8 @@ std::string describe(const Token& t) {
     case Tok::End: return "end of file";
     case Tok::Identifier: return "'" + std::string(t.text) + "'";
     case Tok::Number: return "number '" + std::string(t.text) + "'";
+    case Tok::String: return "string literal " + std::string(t.text);
+    case Tok::Char: return "character constant " + std::string(t.text);
     case Tok::Invalid: return "invalid token";
     default: return "'" + std::string(t.text) + "'";
   }
@@ -132,6 +134,26 @@ Token Lexer::scan() {
     ++pos_;
     return make(kind, begin, pos_, column);
   };
+  if (c == '"' || c == '\'') {
+    // A string or character literal, escapes skipped over (their meaning is never needed).
+    ++pos_;
+    while (pos_ < text_.size() && text_[pos_] != c && text_[pos_] != '\n') {
+      if (text_[pos_] == '\\' && pos_ + 1 < text_.size() && text_[pos_ + 1] != '\n') ++pos_;
+      ++pos_;
+    }
+    if (pos_ >= text_.size() || text_[pos_] != c)
+      return invalid(c == '"' ? "unterminated string literal" : "unterminated character constant", line_, column);
+    ++pos_;
+    return make(c == '"' ? Tok::String : Tok::Char, begin, pos_, column);
+  }
+  // The rest of C's punctuators, longest first.
+  for (std::string_view p : {"<<=", ">>=", "...", "->", "++", "--", "&&", "||", "<=", ">=", "==", "!=", "+=", "-=",
+                             "*=", "/=", "%=", "&=", "|=", "^="}) {
+    if (text_.substr(pos_).starts_with(p)) {
+      pos_ += p.size();
+      return make(Tok::Other, begin, pos_, column);
+    }
+  }
   switch (c) {
     case '(': return one(Tok::LParen);
     case ')': return one(Tok::RParen);
@@ -156,13 +178,14 @@ Token Lexer::scan() {
         pos_ += 2;
         return make(Tok::Shl, begin, pos_, column);
       }
-      break;
+      return one(Tok::Other);
     case '>':
       if (pos_ + 1 < text_.size() && text_[pos_ + 1] == '>') {
         pos_ += 2;
         return make(Tok::Shr, begin, pos_, column);
       }
-      break;
+      return one(Tok::Other);
+    case '!': case '.': case '?': case ':': return one(Tok::Other);
     case '#': {
       ++pos_;
       return invalid("preprocessor directives are not supported in scene files", line_, column);

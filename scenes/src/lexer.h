@@ -17,6 +17,11 @@ enum class Tok : uint8_t {
   End, Invalid, Identifier, Number,
   LParen, RParen, LBrace, RBrace, LBracket, RBracket, Semicolon, Comma, Assign,
   Plus, Minus, Star, Slash, Percent, Pipe, Amp, Caret, Tilde, Shl, Shr,
+  // C tokens the scene language has no use for, lexed so that pasted C code gets a message about
+  // the construct (and so that ignored window-system calls can be skipped) rather than about a
+  // character: "..." and '.', comparisons, logical operators, compound assignments, ++ and --,
+  // member access, the conditional operator.
+  String, Char, Other,
 };
 
 struct Token {

@@ -40,6 +40,7 @@
 #include "gl_names.h"
 #include "lexer.h"
 #include "parse_limits.h"
+#include "unmodelled.h"
 
 namespace fl::scenes {
 
@@ -53,6 +54,31 @@ constexpr EnumName kGlutDisplayModesNotModelled[] = {
 };
 constexpr std::string_view kDisplayModesNote =
     "it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH";
+
+// GLUT calls a pasted program makes that only concern its window and event loop: accepted with a
+// note and ignored (their arguments are skipped, whatever they are: strings, callbacks, &argc).
+// What the window is comes from glutInitWindowSize and glutInitDisplayMode.
+constexpr std::string_view kWindowSystemCalls[] = {
+    "glutInit", "glutInitWindowPosition", "glutCreateWindow", "glutDestroyWindow", "glutSetWindow",
+    "glutSetWindowTitle", "glutSetIconTitle", "glutShowWindow", "glutHideWindow", "glutIconifyWindow",
+    "glutPositionWindow", "glutFullScreen", "glutPopWindow", "glutPushWindow", "glutSetCursor", "glutWarpPointer",
+    "glutDisplayFunc", "glutReshapeFunc", "glutKeyboardFunc", "glutKeyboardUpFunc", "glutSpecialFunc",
+    "glutSpecialUpFunc", "glutMouseFunc", "glutMotionFunc", "glutPassiveMotionFunc", "glutEntryFunc",
+    "glutVisibilityFunc", "glutWindowStatusFunc", "glutIdleFunc", "glutTimerFunc", "glutCloseFunc",
+    "glutWMCloseFunc", "glutMouseWheelFunc", "glutMenuStatusFunc", "glutMenuStateFunc", "glutCreateMenu",
+    "glutDestroyMenu", "glutSetMenu", "glutAddMenuEntry", "glutAddSubMenu", "glutChangeToMenuEntry",
+    "glutChangeToSubMenu", "glutRemoveMenuItem", "glutAttachMenu", "glutDetachMenu", "glutMainLoop",
+    "glutMainLoopEvent", "glutLeaveMainLoop", "glutPostRedisplay", "glutPostWindowRedisplay", "glutSetOption",
+    "glutIgnoreKeyRepeat", "glutSetKeyRepeat", "glutInitContextVersion", "glutInitContextFlags",
+    "glutInitContextProfile", "glutInitDisplayString", "glutReportErrors",
+};
+constexpr std::string_view kWindowSystemWhy =
+    "window-system calls are ignored: the window is the one glutInitWindowSize and glutInitDisplayMode describe, "
+    "and a scene file runs no callbacks";
+
+// C's statement keywords: a scene file is straight-line calls.
+constexpr std::string_view kStatementKeywords[] = {"if", "else", "for", "while", "do", "switch", "case", "default",
+                                                   "return", "break", "continue", "goto"};
 
 constexpr std::string_view kCKeywords[] = {
     "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else", "enum",
@@ -148,7 +174,12 @@ class Parser final : public NameResolver {
     scene_.path = path;
     while (lex_.peek().kind != Tok::End) statement();
     // The end of the file ends one more frame only if it would show something new.
-    if (scene_.frame_ends.empty() || drawn_since_frame_end_) scene_.frame_ends.push_back(scene_.calls.size());
+    if (scene_.frame_ends.empty() || drawn_since_frame_end_) {
+      scene_.frame_ends.push_back(scene_.calls.size());
+      tracker_.end_frame();
+    }
+    scene_.frames = tracker_.take();
+    scene_.notes = notes_.take();
     return std::move(scene_);
   }
 
@@ -163,30 +194,84 @@ class Parser final : public NameResolver {
       lex_.next();  // an empty statement, as C allows
       return;
     }
-    if (t.kind == Tok::LBrace || t.kind == Tok::RBrace)
-      lex_.fail(t, "blocks ('{' ... '}') are not supported: paste the statements of a function body");
+    if (t.kind == Tok::LBrace || t.kind == Tok::RBrace) unsupported_construct(t, "blocks ('{' ... '}')");
+    if (t.kind == Tok::Other && (t.text == "++" || t.text == "--")) unsupported_construct(t, "assignments");
     if (t.kind != Tok::Identifier) lex_.fail(t, "expected a call or an array declaration, got " + describe(t));
-    if (t.text == "static" || t.text == "const" || t.text == "volatile" || is_type_word(t.text)) {
-      if (t.text == "void" && lex_.peek(1).kind == Tok::Identifier && lex_.peek(2).kind == Tok::LParen)
-        lex_.fail(t, "function definitions are not supported: paste the statements of the function body");
+    if (contains(kStatementKeywords, t.text))
+      unsupported_construct(t, "'" + std::string(t.text) + "' statements");
+    if (t.text == "static" || t.text == "const" || t.text == "volatile" || t.text == "extern" || is_type_word(t.text)) {
+      if (defines_function()) unsupported_construct(t, "function definitions");
       declaration();
       return;
     }
     call();
   }
 
+  // The one message for C that is not straight-line calls: what it is, and the ways in that take it.
+  [[noreturn]] void unsupported_construct(const Token& at, const std::string& what) {
+    lex_.fail(at, what + " are not supported in a scene file: give the program as a .c file (fixedlight compare "
+                         "prog.c) or record it (fixedlight record -- ./prog)");
+  }
+
+  // `[static] TYPE... name (`: a function definition or declaration.
+  bool defines_function() {
+    for (std::size_t k = 0; k < 16; ++k) {
+      const Token& a = lex_.peek(k);
+      if (a.kind == Tok::Star) continue;  // `char *name(`
+      if (a.kind != Tok::Identifier) return false;
+      if (lex_.peek(k + 1).kind == Tok::LParen)
+        return k > 0 && !is_type_word(a.text) && a.text != "const" && a.text != "volatile";
+    }
+    return false;
+  }
+
+  // A scalar declaration `TYPE name = ...;`, `TYPE name;` or `TYPE a, b;` after the type words.
+  [[noreturn]] void scalar_declaration(const Token& first, const Token& name) {
+    unsupported_construct(first, "scalar variables ('" + std::string(name.text) + "')");
+  }
+
+  // Window-system calls: the arguments are skipped, balanced, whatever they are.
+  bool window_system_call() {
+    const Token name = lex_.peek();
+    if (!contains(kWindowSystemCalls, name.text) || lex_.peek(1).kind != Tok::LParen) return false;
+    lex_.next();
+    lex_.next();
+    int depth = 0;
+    for (;;) {
+      const Token t = lex_.peek();
+      if (t.kind == Tok::End || t.kind == Tok::Semicolon)
+        lex_.fail(t, "expected ')' to close the arguments of " + std::string(name.text) + ", got " + describe(t));
+      lex_.next();
+      if (t.kind == Tok::LParen || t.kind == Tok::LBracket || t.kind == Tok::LBrace) ++depth;
+      if (t.kind == Tok::RParen || t.kind == Tok::RBracket || t.kind == Tok::RBrace) {
+        if (depth == 0) break;
+        --depth;
+      }
+    }
+    if (!lex_.accept(Tok::Semicolon)) throw ParseError(lex_.after_previous(), "expected ';' after call");
+    notes_.add("window-system calls", kWindowSystemWhy, name.text, lex_.where(name));
+    return true;
+  }
+
   [[noreturn]] void unknown_statement(const Token& name) {
     // A lexical error right after the name (`café`) is the real problem.
     if (const Token& after = lex_.peek(1); after.kind == Tok::Invalid) lex_.fail(after, std::string(after.text));
-    if (arrays_.count(std::string(name.text)))
-      lex_.fail(name, "expected a call or an array declaration, got '" + std::string(name.text) +
-                          "' (assignments are not supported)");
+    const Token& after = lex_.peek(1);
+    const bool assigns = after.kind == Tok::Assign ||
+                         (after.kind == Tok::Other && (after.text.ends_with("=") || after.text == "++" ||
+                                                       after.text == "--") &&
+                          after.text != "==" && after.text != "!=" && after.text != "<=" && after.text != ">=");
+    if (arrays_.count(std::string(name.text)) || assigns ||
+        (after.kind == Tok::LBracket && !find_header_macro(name.text)))
+      unsupported_construct(name, "assignments");
     if (is_header_function(name.text)) {
-      std::string message = std::string(name.text) + " is not supported by the scene language";
+      std::string message = unsupported_call_message(name.text);
       const std::string close = closest_call(name.text);
       if (!close.empty()) message += " (did you mean " + close + "?)";
       lex_.fail(name, message);
     }
+    if (lex_.peek(1).kind == Tok::LParen && !name.text.starts_with("gl"))
+      unsupported_construct(name, "calls of functions other than GL's and GLUT's ('" + std::string(name.text) + "')");
     if (lex_.peek(1).kind == Tok::LParen || name.text.starts_with("gl")) {
       std::string message = "unknown function " + std::string(name.text);
       const std::string close = closest_call(name.text);
@@ -205,6 +290,7 @@ class Parser final : public NameResolver {
   // ---- calls ----
 
   void call() {
+    if (window_system_call()) return;
     const Token name = lex_.peek();
     const FnInfo* info = find_call(name.text);
     if (!info) unknown_statement(name);
@@ -409,11 +495,45 @@ class Parser final : public NameResolver {
     }
     checker_.check(info, c, sites);
     scene_.calls.push_back(c);
+    note_unmodelled(info, c);
+    tracker_.call(info, c);
     if (info.flags & kDraws) drawn_since_frame_end_ = true;
-    if (info.flags & kEndsFrame) {
-      scene_.frame_ends.push_back(scene_.calls.size());
+    if (ends_frame(info)) {
+      // glFlush or glFinish right before (a program's own glFlush before glutSwapBuffers, or a
+      // single-buffered freeglut's glutSwapBuffers, which is a glFlush): the same frame.
+      const bool right_after_flush = scene_.calls.size() >= 2 && !scene_.frame_ends.empty() &&
+                                     scene_.frame_ends.back() == scene_.calls.size() - 1 &&
+                                     (scene_.calls[scene_.calls.size() - 2].fn == Fn::Flush ||
+                                      scene_.calls[scene_.calls.size() - 2].fn == Fn::Finish);
+      if (right_after_flush) {
+        scene_.frame_ends.back() = scene_.calls.size();
+      } else {
+        scene_.frame_ends.push_back(scene_.calls.size());
+        tracker_.end_frame();
+      }
       drawn_since_frame_end_ = false;
     }
+  }
+
+  // Frames end at glutSwapBuffers; at glFlush and glFinish only in a single-buffered window (in a
+  // double-buffered one they show nothing).
+  bool ends_frame(const FnInfo& info) const {
+    if (!(info.flags & kEndsFrame)) return false;
+    return info.fn == Fn::glutSwapBuffers || !(scene_.display_mode & kGlutDouble);
+  }
+
+  void note_unmodelled(const FnInfo& info, const Call& c) {
+    if (is_modelled(c)) return;
+    if (info.flags & kUnmodelled) {
+      const Unmodelled& u = unmodelled_call(info.fn);
+      notes_.add(u.kind, u.why, info.name, c.where);
+      return;
+    }
+    const auto value = static_cast<uint32_t>(c.args[0].integer);
+    const bool client = info.fn == Fn::EnableClientState || info.fn == Fn::DisableClientState;
+    const Classification k = classify(client ? Domain::ClientState : Domain::Capability, value);
+    const Unmodelled& u = client ? unmodelled_client_state(value) : unmodelled_capability(value);
+    notes_.add(u.kind, u.why, k.name, c.where);
   }
 
   void glut_init(const FnInfo& info, const Call& c, std::span<const ArgSite> sites) {
@@ -510,6 +630,9 @@ class Parser final : public NameResolver {
     check_new_array_name(name);
     lex_.next();
     const std::string n(name.text);
+    if (lex_.peek().kind == Tok::LParen) unsupported_construct(name, "function declarations");
+    if (lex_.peek().kind == Tok::Assign || lex_.peek().kind == Tok::Semicolon || lex_.peek().kind == Tok::Comma)
+      scalar_declaration(name, name);
     if (!lex_.accept(Tok::LBracket))
       lex_.fail(lex_.peek(), "expected '[' after '" + n + "' (only array declarations are supported)");
 
@@ -583,6 +706,8 @@ class Parser final : public NameResolver {
   Lexer lex_;
   Scene scene_;
   CallChecker checker_;
+  ComparabilityTracker tracker_;
+  NoteCollector notes_;
   const ParseLimits limits_;
   std::unordered_map<std::string, uint32_t> arrays_;
   std::size_t total_array_bytes_ = 0;
@@ -644,6 +769,10 @@ Scene parse_scene(std::string_view text, const std::string& path, const ParseLim
   return Parser(text, file, limits).run(path);
 }
 }  // namespace detail
+
+std::string unsupported_call_message(std::string_view name) {
+  return std::string(name) + " is not supported by fixedlight";
+}
 
 Scene parse_scene(std::string_view text, const std::string& path) {
   return detail::parse_scene(text, path, detail::ParseLimits{});

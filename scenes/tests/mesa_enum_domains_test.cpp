@@ -1,7 +1,7 @@
-// Re-checks the parser's three-way split of enum values (modelled / not modelled / GL error)
+// Re-checks the parser's split of enum values (modelled / accepted / not modelled / GL error)
 // against the installed Mesa: every value the parser records as a GL error must be one Mesa
 // rejects with GL_INVALID_ENUM (what a GL 1.x implementation reports), and every modelled value
-// must be one Mesa accepts. Values are all the numeric GL_/GLU_/GLUT_ macros of the headers.
+// or accepted value must be one Mesa accepts. Values are all the numeric GL_/GLU_/GLUT_ macros of the headers.
 #include <catch2/catch.hpp>
 
 #include <GL/osmesa.h>
@@ -124,7 +124,7 @@ TEST_CASE("enum values the parser records are GL_INVALID_ENUM in Mesa, modelled 
   const std::vector<uint32_t> values = header_values();
   REQUIRE(values.size() > 3000);
   for (const Probe& p : probes) {
-    std::size_t modelled = 0, not_modelled = 0, invalid = 0;
+    std::size_t modelled = 0, accepted = 0, not_modelled = 0, invalid = 0;
     for (const uint32_t v : values) {
       const Classification c = classify(p.domain, v);
       const GLenum e = p.error(v);
@@ -138,11 +138,16 @@ TEST_CASE("enum values the parser records are GL_INVALID_ENUM in Mesa, modelled 
           ++invalid;
           CHECK(e == GL_INVALID_ENUM);
           break;
+        case Support::Accepted:  // GL accepts it, fixedlight does not model it
+          ++accepted;
+          CHECK(e == GL_NO_ERROR);
+          break;
         case Support::NotModelled: ++not_modelled; break;
       }
     }
     INFO(p.what);
     CHECK(modelled == modelled_values(p.domain).size());
+    CHECK(accepted == accepted_values(p.domain).size());
     CHECK(not_modelled <= not_modelled_values(p.domain).size());
     CHECK(invalid > 0);
   }

@@ -338,11 +338,11 @@ TEST_CASE("comments, whitespace and empty statements", "[scenes][parser][syntax]
 }
 
 TEST_CASE("columns count bytes, tabs included, from 1", "[scenes][parser][syntax][errors]") {
-  CHECK(error_of("\xEF\xBB\xBFglFoo();") == "t.scn:1:1: error: unknown function glFoo");  // after a UTF-8 BOM
-  CHECK(error_of("glFlush(); // caf\xC3\xA9\nglFoo();") == "t.scn:2:1: error: unknown function glFoo");
+  CHECK(error_of("\xEF\xBB\xBFglFoo();") == "t.scn:1:1: error: unknown function glFoo (did you mean glFogf?)");  // after a UTF-8 BOM
+  CHECK(error_of("glFlush(); // caf\xC3\xA9\nglFoo();") == "t.scn:2:1: error: unknown function glFoo (did you mean glFogf?)");
   CHECK(error_of("glFlush(); caf\xC3\xA9();") == "t.scn:1:15: error: unexpected byte 0xC3");
-  CHECK(error_of("\tglFoo();") == "t.scn:1:2: error: unknown function glFoo");
-  CHECK(error_of("\r\n  glFoo();") == "t.scn:2:3: error: unknown function glFoo");
+  CHECK(error_of("\tglFoo();") == "t.scn:1:2: error: unknown function glFoo (did you mean glFogf?)");
+  CHECK(error_of("\r\n  glFoo();") == "t.scn:2:3: error: unknown function glFoo (did you mean glFogf?)");
 }
 
 TEST_CASE("syntax errors name the position and what was expected", "[scenes][parser][syntax][errors]") {
@@ -365,32 +365,88 @@ TEST_CASE("syntax errors name the position and what was expected", "[scenes][par
   CHECK(error_of("glFlush(); \x01") == "t.scn:1:12: error: unexpected byte 0x01");
   CHECK(error_of("#include <GL/gl.h>") == "t.scn:1:1: error: preprocessor directives are not supported in scene files");
   CHECK(error_of("glFlush();\n/* never\nclosed") == "t.scn:2:1: error: unterminated /* comment");
-  CHECK(error_of("{ glFlush(); }") ==
-        "t.scn:1:1: error: blocks ('{' ... '}') are not supported: paste the statements of a function body");
-  CHECK(error_of("void display(void)") ==
-        "t.scn:1:1: error: function definitions are not supported: paste the statements of the function body");
+  const std::string way_out =
+      " are not supported in a scene file: give the program as a .c file (fixedlight compare prog.c) or record it "
+      "(fixedlight record -- ./prog)";
+  CHECK(error_of("{ glFlush(); }") == "t.scn:1:1: error: blocks ('{' ... '}')" + way_out);
+  CHECK(error_of("void display(void)") == "t.scn:1:1: error: function definitions" + way_out);
   CHECK(error_of("42;") == "t.scn:1:1: error: expected a call or an array declaration, got number '42'");
   CHECK(error_of("x;") == "t.scn:1:1: error: expected a call or an array declaration, got 'x'");
-  CHECK(error_of("GLfloat a[] = {1};\na[0] = 2;") ==
-        "t.scn:2:1: error: expected a call or an array declaration, got 'a' (assignments are not supported)");
-  CHECK(error_of("glutCreateWindow(\"scene\");") ==
-        "t.scn:1:1: error: glutCreateWindow is not supported by the scene language");
-  CHECK(error_of("glVertex2f(\"1\", 0);") == "t.scn:1:12: error: unexpected character '\"'");
+  CHECK(error_of("GLfloat a[] = {1};\na[0] = 2;") == "t.scn:2:1: error: assignments" + way_out);
+  CHECK(error_of("glVertex2f(\"1\", 0);") == "t.scn:1:12: error: expected an expression, got string literal \"1\"");
+  CHECK(error_of("glFlush(); \"open") == "t.scn:1:12: error: unterminated string literal");
+}
+
+TEST_CASE("C that is not straight-line calls names the construct and the ways in", "[scenes][parser][syntax][errors]") {
+  const std::string way_out =
+      " are not supported in a scene file: give the program as a .c file (fixedlight compare prog.c) or record it "
+      "(fixedlight record -- ./prog)";
+  CHECK(error_of("if (1) glFlush();") == "t.scn:1:1: error: 'if' statements" + way_out);
+  CHECK(error_of("glFlush();\n  for (i = 0; i < 3; i++) glFlush();") == "t.scn:2:3: error: 'for' statements" + way_out);
+  CHECK(error_of("while (1) {}") == "t.scn:1:1: error: 'while' statements" + way_out);
+  CHECK(error_of("do glFlush(); while (0);") == "t.scn:1:1: error: 'do' statements" + way_out);
+  CHECK(error_of("switch (key) { case 'a': break; }") == "t.scn:1:1: error: 'switch' statements" + way_out);
+  CHECK(error_of("return 0;") == "t.scn:1:1: error: 'return' statements" + way_out);
+  CHECK(error_of("static int spin = 0;") == "t.scn:1:12: error: scalar variables ('spin')" + way_out);
+  CHECK(error_of("GLfloat x = 1;") == "t.scn:1:9: error: scalar variables ('x')" + way_out);
+  CHECK(error_of("int i;") == "t.scn:1:5: error: scalar variables ('i')" + way_out);
+  CHECK(error_of("spin = (spin + 30) % 360;") == "t.scn:1:1: error: assignments" + way_out);
+  CHECK(error_of("angle += 2.0;") == "t.scn:1:1: error: assignments" + way_out);
+  CHECK(error_of("frame++;") == "t.scn:1:1: error: assignments" + way_out);
+  CHECK(error_of("++frame;") == "t.scn:1:1: error: assignments" + way_out);
+  CHECK(error_of("init();") == "t.scn:1:1: error: calls of functions other than GL's and GLUT's ('init')" + way_out);
+  CHECK(error_of("display_model();") ==
+        "t.scn:1:1: error: calls of functions other than GL's and GLUT's ('display_model')" + way_out);
+  CHECK(error_of("int main(int argc, char **argv)") == "t.scn:1:1: error: function definitions" + way_out);
+  CHECK(error_of("static void display(void)") == "t.scn:1:1: error: function definitions" + way_out);
+  CHECK(error_of("void reshape(int w, int h);") == "t.scn:1:1: error: function definitions" + way_out);
+}
+
+TEST_CASE("window-system calls are accepted, ignored, and noted once per kind", "[scenes][parser][glut]") {
+  const Scene s = parse(
+      "glutInit(&argc, argv);\n"
+      "glutInitDisplayMode(GLUT_SINGLE | GLUT_RGB);\n"
+      "glutInitWindowSize(500, 500);\n"
+      "glutInitWindowPosition(100, 100);\n"
+      "glutCreateWindow(argv[0]);\n"
+      "glutCreateWindow(\"light \\\"demo\\\"\");\n"
+      "glutDisplayFunc(display);\n"
+      "glutReshapeFunc(reshape);\n"
+      "glutKeyboardFunc(keyboard);\n"
+      "glutTimerFunc(1000 / 60, (void (*)(int))timer, 0);\n"
+      "glClear(GL_COLOR_BUFFER_BIT);\n"
+      "glutPostRedisplay();\n"
+      "glutMainLoop();\n");
+  CHECK(s.window_width == 500);
+  REQUIRE(s.calls.size() == 1);
+  CHECK(s.calls[0].fn == Fn::Clear);
+  REQUIRE(s.notes.size() == 1);
+  CHECK(s.notes[0].kind == "window-system calls");
+  CHECK(s.notes[0].count == 10);
+  CHECK(s.notes[0].names == std::vector<std::string>{"glutInit", "glutInitWindowPosition", "glutCreateWindow",
+                                                      "glutDisplayFunc", "glutReshapeFunc", "glutKeyboardFunc",
+                                                      "glutTimerFunc", "glutPostRedisplay", "glutMainLoop"});
+  CHECK(s.notes[0].str().starts_with("t.scn:1:1: note: glutInit, glutInitWindowPosition, "));
+  CHECK(s.notes[0].str().find("(10 calls): window-system calls are ignored") != std::string::npos);
+  CHECK(error_of("glutInit(&argc, argv;") == "t.scn:1:21: error: expected ')' to close the arguments of glutInit, got ';'");
+  CHECK(error_of("glutMainLoop()") == "t.scn:1:15: error: expected ';' after call");
 }
 
 TEST_CASE("unknown and unsupported functions", "[scenes][parser][names][errors]") {
-  CHECK(error_of("glFoo();") == "t.scn:1:1: error: unknown function glFoo");
+  CHECK(error_of("glFoo();") == "t.scn:1:1: error: unknown function glFoo (did you mean glFogf?)");
   CHECK(error_of("glVertx3f(0, 0, 0);") == "t.scn:1:1: error: unknown function glVertx3f (did you mean glVertex3f?)");
   CHECK(error_of("glutSolidShpere(1, 8, 8);") ==
         "t.scn:1:1: error: unknown function glutSolidShpere (did you mean glutSolidSphere?)");
   CHECK(error_of("glenable(GL_LIGHTING);") == "t.scn:1:1: error: unknown function glenable (did you mean glEnable?)");
-  CHECK(error_of("sin(1);") == "t.scn:1:1: error: unknown function sin");
+  CHECK(error_of("sin(1);") ==
+        "t.scn:1:1: error: calls of functions other than GL's and GLUT's ('sin') are not supported in a scene file: "
+        "give the program as a .c file (fixedlight compare prog.c) or record it (fixedlight record -- ./prog)");
   CHECK(error_of("glVertex3i(1, 2, 3);") ==
-        "t.scn:1:1: error: glVertex3i is not supported by the scene language (did you mean glVertex3d?)");
-  CHECK(error_of("glTexImage2D(0);") == "t.scn:1:1: error: glTexImage2D is not supported by the scene language");
-  CHECK(error_of("gluPerspective(45, 1, 1, 10);") ==
-        "t.scn:1:1: error: gluPerspective is not supported by the scene language");
-  CHECK(error_of("glutInit(0, 0);") == "t.scn:1:1: error: glutInit is not supported by the scene language");
+        "t.scn:1:1: error: glVertex3i is not supported by fixedlight (did you mean glVertex3d?)");
+  CHECK(error_of("glBitmap(0);") == "t.scn:1:1: error: glBitmap is not supported by fixedlight");
+  CHECK(error_of("gluPerspective(45, 1, 1, 10);") == "t.scn:1:1: error: gluPerspective is not supported by fixedlight");
+  CHECK(error_of("glutReshapeWindow(10, 10);") ==
+        "t.scn:1:1: error: glutReshapeWindow is not supported by fixedlight");
 }
 
 TEST_CASE("unknown names suggest the closest GL name", "[scenes][parser][names][errors]") {
@@ -537,7 +593,6 @@ TEST_CASE("array declaration errors", "[scenes][parser][arrays][errors]") {
   CHECK(error_of("GLfloat a[2][2] = { 1 };") == "t.scn:1:13: error: multi-dimensional arrays are not supported");
   CHECK(error_of("GLfloat a[] = { { 1 } };") ==
         "t.scn:1:17: error: nested braces are not supported in array initialisers");
-  CHECK(error_of("GLfloat x = 1;") == "t.scn:1:11: error: expected '[' after 'x' (only array declarations are supported)");
   CHECK(error_of("GLfloat a[] = {1};\nGLfloat *p = a;") ==
         "t.scn:2:9: error: pointer variables are not supported: declare an array, TYPE name[] = { ... }");
   CHECK(error_of("GLfloat = 1;") == "t.scn:1:9: error: expected a name after the type, got '='");
@@ -817,34 +872,26 @@ TEST_CASE("calls GL rejects with a GL error are recorded, not parse errors", "[s
 
 // ---------------------------------------------------------------- not modelled
 
-TEST_CASE("GL features fixedlight does not model are parse errors", "[scenes][parser][not-modelled][errors]") {
+TEST_CASE("GL features fixedlight neither models nor accepts are parse errors", "[scenes][parser][not-modelled][errors]") {
   const std::string caps_note =
       " is not modelled by fixedlight (it models GL_LIGHTING, GL_LIGHT0..GL_LIGHT7, GL_NORMALIZE, GL_RESCALE_NORMAL, "
-      "GL_COLOR_MATERIAL, GL_CULL_FACE, GL_DEPTH_TEST and GL_DITHER)";
-  const char* caps[] = {
-      "GL_TEXTURE_2D",  "GL_FOG",           "GL_BLEND",          "GL_STENCIL_TEST",   "GL_CLIP_PLANE0",
-      "GL_POLYGON_OFFSET_FILL", "GL_LINE_STIPPLE", "GL_ALPHA_TEST", "GL_SCISSOR_TEST", "GL_TEXTURE_GEN_S",
-      "GL_COLOR_SUM",   "GL_POINT_SMOOTH",  "GL_LINE_SMOOTH",    "GL_POLYGON_SMOOTH", "GL_MULTISAMPLE",
-      "GL_COLOR_LOGIC_OP", "GL_TEXTURE_1D", "GL_TEXTURE_3D",     "GL_TEXTURE_CUBE_MAP", "GL_AUTO_NORMAL",
-      "GL_MAP1_VERTEX_3", "GL_DEPTH_CLAMP", "GL_CLIP_DISTANCE5", "GL_SAMPLE_ALPHA_TO_COVERAGE",
-      "GL_POLYGON_STIPPLE", "GL_INDEX_LOGIC_OP", "GL_PROGRAM_POINT_SIZE", "GL_PRIMITIVE_RESTART",
-  };
-  for (const char* cap : caps) {
+      "GL_COLOR_MATERIAL, GL_CULL_FACE, GL_DEPTH_TEST and GL_DITHER, and accepts texturing, fog, blending and the "
+      "other per-fragment operations, user clip planes and evaluator switches)";
+  // They change what the engine models: the vertex program, primitive assembly, rasterization.
+  for (const char* cap : {"GL_PRIMITIVE_RESTART", "GL_VERTEX_PROGRAM_ARB", "GL_FRAGMENT_PROGRAM_ARB",
+                          "GL_RASTERIZER_DISCARD", "GL_PRIMITIVE_RESTART_FIXED_INDEX", "GL_VERTEX_PROGRAM_TWO_SIDE"}) {
     INFO(cap);
     CHECK(error_of(std::string("glEnable(") + cap + ");") == std::string("t.scn:1:10: error: glEnable: ") + cap + caps_note);
     CHECK(error_of(std::string("glDisable(") + cap + ");") == std::string("t.scn:1:11: error: glDisable: ") + cap + caps_note);
   }
   // A value with no name of its own is named by its canonical name.
-  CHECK(error_of("glEnable(0x0DE0 + 1);") == "t.scn:1:10: error: glEnable: GL_TEXTURE_2D" + caps_note);
+  CHECK(error_of("glEnable(0x8F9D + 0);") == "t.scn:1:10: error: glEnable: GL_PRIMITIVE_RESTART" + caps_note);
   CHECK(error_of("glEnable(GL_VERTEX_ARRAY);") ==
         "t.scn:1:10: error: glEnable: GL_VERTEX_ARRAY is not modelled by fixedlight (Mesa treats glEnable of a "
         "client array as glEnableClientState; call glEnableClientState)");
-  CHECK(error_of("glEnableClientState(GL_TEXTURE_COORD_ARRAY);") ==
-        "t.scn:1:21: error: glEnableClientState: GL_TEXTURE_COORD_ARRAY is not modelled by fixedlight (it models "
-        "GL_VERTEX_ARRAY, GL_NORMAL_ARRAY and GL_COLOR_ARRAY)");
   CHECK(error_of("glDisableClientState(GL_INDEX_ARRAY);") ==
         "t.scn:1:22: error: glDisableClientState: GL_INDEX_ARRAY is not modelled by fixedlight (it models "
-        "GL_VERTEX_ARRAY, GL_NORMAL_ARRAY and GL_COLOR_ARRAY)");
+        "GL_VERTEX_ARRAY, GL_NORMAL_ARRAY and GL_COLOR_ARRAY, and accepts GL_TEXTURE_COORD_ARRAY)");
   CHECK(error_of("glMatrixMode(GL_TEXTURE);") ==
         "t.scn:1:14: error: glMatrixMode: GL_TEXTURE is not modelled by fixedlight (it models GL_MODELVIEW and "
         "GL_PROJECTION)");
@@ -872,7 +919,109 @@ TEST_CASE("GL features fixedlight does not model are parse errors", "[scenes][pa
   for (const char* cap : {"GL_LIGHTING", "GL_LIGHT0", "GL_LIGHT7", "GL_NORMALIZE", "GL_RESCALE_NORMAL",
                           "GL_COLOR_MATERIAL", "GL_CULL_FACE", "GL_DEPTH_TEST", "GL_DITHER"}) {
     INFO(cap);
-    CHECK(parse(std::string("glEnable(") + cap + ");").calls.size() == 1);
+    const Scene s = parse(std::string("glEnable(") + cap + ");");
+    CHECK(s.calls.size() == 1);
+    CHECK(is_modelled(s.calls[0]));
+    CHECK(s.notes.empty());
+  }
+}
+
+TEST_CASE("features accepted without being modelled: noted, and the frames they change are not comparable",
+          "[scenes][parser][not-modelled]") {
+  SECTION("every accepted capability parses, is not modelled, and gets a note") {
+    for (const char* cap : {"GL_TEXTURE_2D", "GL_FOG", "GL_BLEND", "GL_STENCIL_TEST", "GL_CLIP_PLANE0",
+                            "GL_POLYGON_OFFSET_FILL", "GL_LINE_STIPPLE", "GL_ALPHA_TEST", "GL_SCISSOR_TEST",
+                            "GL_TEXTURE_GEN_S", "GL_COLOR_SUM", "GL_POINT_SMOOTH", "GL_LINE_SMOOTH",
+                            "GL_POLYGON_SMOOTH", "GL_MULTISAMPLE", "GL_COLOR_LOGIC_OP", "GL_TEXTURE_1D",
+                            "GL_TEXTURE_3D", "GL_TEXTURE_CUBE_MAP", "GL_AUTO_NORMAL", "GL_MAP1_VERTEX_3",
+                            "GL_DEPTH_CLAMP", "GL_CLIP_DISTANCE5", "GL_SAMPLE_ALPHA_TO_COVERAGE", "GL_POLYGON_STIPPLE",
+                            "GL_INDEX_LOGIC_OP", "GL_PROGRAM_POINT_SIZE"}) {
+      INFO(cap);
+      const Scene s = parse(std::string("glEnable(") + cap + ");\nglDisable(" + cap + ");");
+      REQUIRE(s.calls.size() == 2);
+      CHECK_FALSE(is_modelled(s.calls[0]));
+      CHECK_FALSE(is_modelled(s.calls[1]));
+      REQUIRE(s.notes.size() == 1);
+      CHECK(s.notes[0].names ==
+            std::vector<std::string>{std::string(cap) == "GL_CLIP_DISTANCE5" ? "GL_CLIP_PLANE5" : cap});
+      CHECK(s.notes[0].count == 2);
+      CHECK(s.frames.size() == 1);
+      CHECK(s.frames[0].comparable());  // nothing was drawn with it
+    }
+  }
+  SECTION("a frame that draws with a pixel-changing feature enabled is not comparable; the others are") {
+    const Scene s = parse(
+        "glClear(GL_COLOR_BUFFER_BIT);\nglutSolidCube(1);\nglFlush();\n"                        // frame 0
+        "glEnable(GL_TEXTURE_2D);\nglClear(GL_COLOR_BUFFER_BIT);\nglFlush();\n"                 // 1: clears only
+        "glBegin(GL_TRIANGLES);\nglVertex2f(0, 0);\nglEnd();\nglEnable(GL_FOG);\nglFlush();\n"  // 2: texture
+        "glDisable(GL_TEXTURE_2D);\nglutSolidCube(1);\nglFlush();\n"                            // 3: fog
+        "glDisable(GL_FOG);\nglEnable(GL_CLIP_PLANE0);\nglDrawArrays(GL_POINTS, 0, 0);\nglFlush();\n"  // 4
+        "glDisable(GL_CLIP_PLANE0);\nglEnable(GL_AUTO_NORMAL);\nglutSolidCube(1);\n");         // 5: harmless
+    REQUIRE(s.frames.size() == 6);
+    CHECK(s.frames[0].comparable());
+    CHECK(s.frames[1].comparable());
+    CHECK(s.frames[2].uses == std::vector<std::string>{"GL_TEXTURE_2D"});
+    CHECK_FALSE(s.frames[2].vertices_too);
+    CHECK(s.frames[3].uses == std::vector<std::string>{"GL_FOG"});
+    CHECK(s.frames[4].uses == std::vector<std::string>{"GL_CLIP_PLANE0"});
+    CHECK(s.frames[4].vertices_too);
+    CHECK(s.frames[5].comparable());
+  }
+  SECTION("the scissor test and the colour mask also change what glClear does") {
+    const Scene s = parse(
+        "glEnable(GL_BLEND);\nglEnable(GL_SCISSOR_TEST);\nglScissor(0, 0, 4, 4);\nglClear(GL_COLOR_BUFFER_BIT);\n"
+        "glFlush();\nglDisable(GL_SCISSOR_TEST);\nglColorMask(GL_TRUE, GL_FALSE, GL_TRUE, GL_TRUE);\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFlush();\nglColorMask(1, 1, 1, 1);\nglClear(GL_COLOR_BUFFER_BIT);\n");
+    REQUIRE(s.frames.size() == 3);
+    CHECK(s.frames[0].uses == std::vector<std::string>{"GL_SCISSOR_TEST"});
+    CHECK(s.frames[1].uses == std::vector<std::string>{"glColorMask"});
+    CHECK(s.frames[2].comparable());
+  }
+  SECTION("glEnable inside glBegin/glEnd is a GL error and enables nothing") {
+    const Scene s = parse("glBegin(GL_POINTS);\nglEnable(GL_FOG);\nglVertex2f(0, 0);\nglEnd();\n");
+    REQUIRE(s.frames.size() == 1);
+    CHECK(s.frames[0].comparable());
+  }
+  SECTION("accepted calls: texture coordinates, hints, buffers, fog and texture state") {
+    const Scene s = parse(
+        "GLfloat fog[] = { 0.5, 0.5, 0.5, 1.0 };\nGLubyte texel[] = { 255, 0, 0, 255 };\n"
+        "GLfloat st[] = { 0, 0, 1, 0, 1, 1 };\n"
+        "glHint(GL_PERSPECTIVE_CORRECTION_HINT, GL_NICEST);\nglDrawBuffer(GL_BACK);\n"
+        "glFogfv(GL_FOG_COLOR, fog);\nglFogi(GL_FOG_MODE, GL_LINEAR);\n"
+        "glPixelStorei(GL_UNPACK_ALIGNMENT, 1);\nglBindTexture(GL_TEXTURE_2D, 1);\n"
+        "glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, texel);\n"
+        "glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);\n"
+        "glEnableClientState(GL_TEXTURE_COORD_ARRAY);\nglTexCoordPointer(2, GL_FLOAT, 0, st);\n"
+        "glBegin(GL_TRIANGLES);\nglTexCoord2f(0, 0);\nglVertex2f(0, 0);\nglEnd();\n");
+    CHECK(s.calls.size() == 14);
+    std::vector<std::string> kinds;
+    for (const SceneNote& n : s.notes) kinds.push_back(n.kind);
+    CHECK(kinds == std::vector<std::string>{"hints", "draw and read buffers", "fog", "pixel storage", "texturing",
+                                            "texture coordinates"});
+    CHECK(s.frames[0].comparable());
+  }
+  SECTION("arrays read by accepted calls are checked like any other") {
+    CHECK(error_of("GLfloat fog[] = { 0.5, 0.5 };\nglFogfv(GL_FOG_COLOR, fog);") ==
+          "t.scn:2:23: error: glFogfv(GL_FOG_COLOR) reads 4 values, but array 'fog' (GLfloat[2]) has only 2");
+    CHECK(error_of("GLubyte texel[] = { 255, 0, 0 };\n"
+                   "glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 2, 1, 0, GL_RGB, GL_UNSIGNED_BYTE, texel);") ==
+          "t.scn:2:75: error: glTexImage2D(2x1 GL_RGB GL_UNSIGNED_BYTE) reads 6 values, but array 'texel' "
+          "(GLubyte[3]) has only 3");
+    // GL_UNPACK_ALIGNMENT 4 (the default) pads each row of 3 bytes to 4: two rows read 7 bytes.
+    CHECK(error_of("GLubyte texel[] = { 1, 2, 3, 4, 5, 6 };\n"
+                   "glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 1, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, texel);") ==
+          "t.scn:2:75: error: glTexImage2D(1x2 GL_RGB GL_UNSIGNED_BYTE) reads 7 values, but array 'texel' "
+          "(GLubyte[6]) has only 6");
+    CHECK(parse("GLubyte texel[] = { 1, 2, 3, 4, 5, 6 };\nglPixelStorei(GL_UNPACK_ALIGNMENT, 1);\n"
+                "glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB, 1, 2, 0, GL_RGB, GL_UNSIGNED_BYTE, texel);")
+              .calls.size() == 2);
+    CHECK(error_of("GLfloat texel[] = { 1, 2, 3, 4 };\n"
+                   "glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA, 1, 1, 0, GL_RGBA, GL_UNSIGNED_BYTE, texel);") ==
+          "t.scn:2:77: error: glTexImage2D type GL_UNSIGNED_BYTE needs a GLubyte array, but 'texel' is GLfloat[4]");
+    CHECK(error_of("GLfloat st[] = { 0, 0 };\nglEnableClientState(GL_TEXTURE_COORD_ARRAY);\n"
+                   "glTexCoordPointer(2, GL_FLOAT, 0, st);\nglDrawArrays(GL_POINTS, 0, 2);") ==
+          "t.scn:4:1: error: glDrawArrays reads GL_TEXTURE_COORD_ARRAY elements 0 to 1, but array 'st' (GLfloat[2]) "
+          "bound by glTexCoordPointer at t.scn:3:1 (size 2, stride 8 bytes) holds 1 element");
   }
 }
 
@@ -1052,6 +1201,26 @@ TEST_CASE("frames end at glutSwapBuffers, glFlush, glFinish and maybe at the end
         "glutSwapBuffers();\n");
     CHECK(s.frame_ends == std::vector<std::size_t>{2, 4, 6, 7});
     CHECK(s.calls[s.frame_ends[0] - 1].fn == Fn::Flush);
+    CHECK(s.frames.size() == 4);
+  }
+  SECTION("a glutSwapBuffers or glFlush right after a glFlush ends the same frame") {
+    // A program's glFlush() before glutSwapBuffers(), or before freeglut's own glFlush (what
+    // glutSwapBuffers does in a single-buffered window), ends one frame, not two.
+    const Scene s = parse(
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFlush();\nglutSwapBuffers();\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFinish();\nglFlush();\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglutSwapBuffers();\nglutSwapBuffers();\n");
+    CHECK(s.frame_ends == std::vector<std::size_t>{3, 6, 8, 9});
+    CHECK(s.frames.size() == 4);
+  }
+  SECTION("in a double-buffered window only glutSwapBuffers ends a frame") {
+    const Scene s = parse(
+        "glutInitDisplayMode(GLUT_DOUBLE | GLUT_RGB);\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFlush();\nglutSwapBuffers();\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFinish();\nglClear(GL_COLOR_BUFFER_BIT);\nglutSwapBuffers();\n"
+        "glClear(GL_COLOR_BUFFER_BIT);\nglFlush();\n");
+    CHECK(s.frame_ends == std::vector<std::size_t>{3, 7, 9});
+    CHECK(s.frames.size() == 3);
   }
 }
 

@@ -7,6 +7,7 @@
 //    fl::conformance::run_reference: every frame, every RGBA byte and every depth value.
 //  * "render PNG: <scene>": `fixedlight render SCENE --backend osmesa -o X.png --frame K` for
 //    every frame K, read back with libpng, against the reference's frame K.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <fcntl.h>
 #include <spawn.h>
@@ -172,27 +173,33 @@ void check_compiled_c(const CompiledScene& cs) {
   FL_CHECK(run.renderer == ref.renderer,
                 cs.name << ": this process renders with " << run.renderer << ", the reference with " << ref.renderer);
 
-  // Frames: one per glutSwapBuffers/glFlush/glFinish, and the end of the body when the parser
-  // says something was drawn or cleared after the last of them (Scene::frame_ends).
-  std::size_t explicit_ends = 0;
-  for (const scenes::Call& c : scene.calls)
-    if (ends_frame(c.fn)) ++explicit_ends;
-  FL_REQUIRE(run.frame_ends.size() == explicit_ends,
+  // The C program captures its framebuffer at every glutSwapBuffers/glFlush/glFinish; the
+  // parser's frames end at some of them (only glutSwapBuffers in a double-buffered window, one
+  // frame for a glFlush right before another frame end) and maybe at the end of the body.
+  std::vector<std::size_t> end_calls;  // call index of every frame-end call, in order
+  for (std::size_t i = 0; i < scene.calls.size(); ++i)
+    if (ends_frame(scene.calls[i].fn)) end_calls.push_back(i);
+  FL_REQUIRE(run.frame_ends.size() == end_calls.size(),
                   cs.name << ": the C program reached " << run.frame_ends.size()
-                          << " frame ends (glutSwapBuffers/glFlush/glFinish), the parser counts " << explicit_ends);
+                          << " frame ends (glutSwapBuffers/glFlush/glFinish), the parser counts " << end_calls.size());
   const std::size_t expected = scene.frame_ends.size();
-  FL_REQUIRE((expected == explicit_ends || expected == explicit_ends + 1),
-                  cs.name << ": the parser has " << expected << " frames for " << explicit_ends << " frame ends");
   std::vector<const fc::Frame*> frames;
   std::vector<std::string> ended_by;
-  for (const FrameEnd& e : run.frame_ends) {
-    frames.push_back(&e.frame);
-    ended_by.push_back(e.by);
+  for (std::size_t k = 0; k < expected; ++k) {
+    const std::size_t last_call = scene.frame_ends[k];  // the frame holds calls [0, last_call)
+    const auto it = std::find(end_calls.begin(), end_calls.end(), last_call - 1);
+    if (last_call > 0 && it != end_calls.end()) {
+      const FrameEnd& e = run.frame_ends[static_cast<std::size_t>(it - end_calls.begin())];
+      frames.push_back(&e.frame);
+      ended_by.push_back(e.by);
+    } else {
+      FL_REQUIRE(k + 1 == expected, cs.name << ": the parser's frame " << k << " ends at call " << last_call
+                                            << ", which is no frame-end call and not the end of the body");
+      frames.push_back(&run.end_of_body);
+      ended_by.push_back("the end of the body");
+    }
   }
-  if (expected == explicit_ends + 1) {
-    frames.push_back(&run.end_of_body);
-    ended_by.push_back("the end of the body");
-  } else if (!run.frame_ends.empty()) {
+  if (!run.frame_ends.empty() && ended_by.back() != "the end of the body") {
     // No frame at the end: then nothing after the last frame end may have changed a pixel.
     const std::string d = frame_difference(run.end_of_body, run.frame_ends.back().frame, "the end of the body",
                                            "the last frame", scene.has_depth_buffer());

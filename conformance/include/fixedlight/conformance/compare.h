@@ -56,6 +56,16 @@ struct SceneComparison {
   uint32_t unmodelled_vbo_splits = 0;
   std::size_t calls_with_errors = 0;         // in the reference
   std::vector<ErrorMismatch> error_mismatches;
+  // Frames that drew with state fixedlight does not model (scenes::FrameComparability): their
+  // pixels are not compared ("uses GL_TEXTURE_2D"), nor their vertices when `vertices` says so.
+  struct NotComparable {
+    int frame = 0;
+    std::string uses;      // "GL_TEXTURE_2D, GL_FOG"
+    bool vertices = false;
+  };
+  std::vector<NotComparable> not_comparable;
+  std::size_t unmodelled_calls = 0;          // calls the engine ignores (their GL errors are not compared)
+  std::vector<scenes::SceneNote> notes;      // the scene's notes: what was accepted and ignored
   const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
   std::vector<Attribution> attributions;     // the float mode's worst vertices, split into terms
   // The GL lighting state the scene's draws ran with (with CompareOptions::attribute): each
@@ -78,7 +88,7 @@ struct ComparisonFigures {
   std::size_t vertices = 0;          // compared (float mode)
   double max_vertex_error = 0.0;     // largest colour difference of any channel (float mode)
   double max_vertex_ulps = 0.0;
-  uint64_t pixels = 0, identical_pixels = 0;  // over every compared frame
+  uint64_t pixels = 0, identical_pixels = 0;  // over every compared frame (comparable ones)
   int max_lsb = 0;                   // largest channel difference of any pixel
   bool pixels_compared() const { return pixels != 0; }
   double identical_share() const { return pixels ? double(identical_pixels) / double(pixels) : 1.0; }
@@ -92,6 +102,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                                        const ReferenceRun& ref, const CompareOptions& options);
 
 void print_comparison(std::ostream& os, const SceneComparison& c);
+// "2 of 5 frames not comparable (frame 1: uses GL_TEXTURE_2D; frame 3: uses GL_FOG)", or "".
+std::string not_comparable_summary(const SceneComparison& c);
+// The status tables show: the verdict's name, with "(2/5 frames not comparable)" when some were not.
+std::string status_text(const SceneComparison& c);
 nlohmann::json comparison_json(const SceneComparison& c);
 
 // Writes into `dir` (created if missing) comparison.txt and comparison.json, and per frame K

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <chrono>
+#include <map>
 #include <memory>
 #include <vector>
 
@@ -93,6 +94,10 @@ class EngineBackend : public Backend {
   void vbo_flush() {
     if (vbo_.state_change()) flush_pending();
   }
+  // A call the engine does not model (scenes::is_modelled): no state and no GL error, but what it
+  // does to vbo's buffer, so that the primitives around it reach the rasterizer as they reach the
+  // reference's.
+  void unmodelled(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays);
 
   raster::Machine<A> machine_;
   raster::FeedbackEmitter<A> feedback_;
@@ -103,6 +108,10 @@ class EngineBackend : public Backend {
   // changes how llvmpipe batches and splits them.
   VboModel vbo_;
   float vbo_color_alpha_ = 1.0f;  // the alpha vbo's current vertex holds while its colour is 4 wide
+  // The unmodelled state as far as vbo sees it: setters flush only when they change something.
+  std::map<std::vector<int64_t>, std::vector<double>> unmodelled_state_;
+  bool texcoord_array_enabled_ = false;
+  int texcoord_array_size_ = 4;
   std::optional<raster::ProcessedDraw<A>> pending_;
   std::vector<raster::ProcessedDraw<A>> draws_;
   std::vector<raster::Framebuffer> frames_;

@@ -30,14 +30,19 @@ struct PixelDiff {
   uint32_t max_depth_diff = 0;
   int worst_depth_x = -1, worst_depth_y = -1;
   uint32_t worst_depth_engine = 0, worst_depth_reference = 0;
+  // Non-empty when the frame drew with state fixedlight does not model ("uses GL_TEXTURE_2D"):
+  // its figures are kept for the report, but they are not held to the bounds.
+  std::string not_comparable;
 
   double identical_share() const { return pixels ? double(identical) / double(pixels) : 1.0; }
   double within_one_share() const { return pixels ? double(within_one) / double(pixels) : 1.0; }
   double coverage_share() const { return pixels ? double(coverage_mismatches) / double(pixels) : 0.0; }
   double depth_identical_share() const { return (has_depth && pixels) ? double(depth_identical) / double(pixels) : 1.0; }
   int max_lsb() const { return std::max(std::max(max_diff[0], max_diff[1]), std::max(max_diff[2], max_diff[3])); }
-  bool pass() const;
-  // One line for a verdict: "99.9800% pixels identical, max 1 LSB, depth 100.0000% identical (max 0 steps)".
+  bool pass() const;  // within the bounds; true for a frame that is not comparable
+  bool comparable() const { return not_comparable.empty(); }
+  // One line for a verdict: "99.9800% pixels identical, max 1 LSB, depth 100.0000% identical (max 0 steps)",
+  // or "not comparable: uses GL_TEXTURE_2D".
   std::string verdict_line() const;
 };
 

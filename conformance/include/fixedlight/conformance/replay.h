@@ -38,6 +38,7 @@ class Backend {
 struct ReplayLog {
   std::vector<GLError> errors;  // one per scene call
   uint32_t draws = 0;           // markers issued
+  std::vector<uint32_t> frame_draws;  // per frame, the markers issued by its end (draws before it)
 };
 
 struct ReplayOptions {

@@ -33,6 +33,7 @@ class VboModel {
     kPosition,
     kNormal,
     kColor,
+    kTexCoord,  // texture unit 0: not modelled, but its attribute shapes vbo's vertex format
     kMaterial,  // + 6 * face (0 front, 1 back) + property (emission, ambient, diffuse, specular, shininess, indexes)
     kAttributes = kMaterial + 12,
   };

@@ -24,6 +24,10 @@ class ParseError : public std::runtime_error {
   std::string message_;
 };
 
+// The one wording for a GL, GLU or GLUT call fixedlight neither models nor accepts, used by the
+// parser, the recorder and the trace importer alike: "glBitmap is not supported by fixedlight".
+std::string unsupported_call_message(std::string_view name);
+
 // Parses scene text; `path` names it in errors and in Scene::path.
 Scene parse_scene(std::string_view text, const std::string& path);
 

@@ -71,6 +71,18 @@ enum class Fn : uint16_t {
   DrawArrays, DrawElements, ArrayElement,
   // frame ends
   Flush, Finish,
+  // Accepted but not modelled (unmodelled.h): the reference replays them, the engine ignores them.
+  // State that cannot change a compared output:
+  Hint, DrawBuffer, ReadBuffer, PixelStorei, PixelStoref,
+  TexCoord1f, TexCoord2f, TexCoord3f, TexCoord4f, TexCoord1d, TexCoord2d, TexCoord3d, TexCoord4d,
+  TexCoord1fv, TexCoord2fv, TexCoord3fv, TexCoord4fv, TexCoord1dv, TexCoord2dv, TexCoord3dv, TexCoord4dv,
+  TexCoordPointer,
+  // State that only shows through a capability the engine does not model (the frames that draw
+  // with it enabled are not comparable), or, for glColorMask, by itself:
+  BlendFunc, AlphaFunc, Fogf, Fogi, Fogfv, Fogiv, LineStipple, PolygonStipple, PolygonOffset, ColorMask,
+  StencilFunc, StencilOp, StencilMask, ClearStencil, Scissor, LogicOp, ClipPlane,
+  TexEnvf, TexEnvi, TexEnvfv, TexEnviv, TexParameterf, TexParameteri, TexParameterfv, TexParameteriv,
+  TexGeni, TexGenf, TexGend, TexGeniv, TexGenfv, TexGendv, BindTexture, DeleteTextures, TexImage1D, TexImage2D,
   // GLUT
   glutInitWindowSize, glutInitDisplayMode, glutSwapBuffers,
   glutSolidSphere, glutWireSphere, glutSolidTorus, glutWireTorus, glutSolidCube, glutWireCube,
@@ -91,7 +103,7 @@ struct Arg {
   const void* pointer(const std::vector<ArrayDecl>& arrays) const;
 };
 
-constexpr std::size_t kMaxArgs = 6;
+constexpr std::size_t kMaxArgs = 9;  // glTexImage2D
 
 struct Call {
   Fn fn = Fn::Count_;
@@ -105,6 +117,26 @@ constexpr uint32_t kGlutRGBA = 0x0000;
 constexpr uint32_t kGlutSingle = 0x0000;
 constexpr uint32_t kGlutDouble = 0x0002;
 constexpr uint32_t kGlutDepth = 0x0010;
+
+// A note the parser has for the user (one per kind, with a count): calls accepted but ignored,
+// such as window-system calls or state that cannot change what is compared.
+struct SceneNote {
+  std::string kind;                // "window-system calls", "texture coordinates", ...
+  std::string why;                 // what the engine does with them and why
+  std::vector<std::string> names;  // the calls or capabilities of this kind the scene used
+  SourceLocation first;            // the first of them
+  std::size_t count = 0;           // how many calls
+  std::string str() const;         // "file:line:column: note: glHint, glDrawBuffer (3 calls): WHY"
+};
+
+// Why a frame's pixels cannot be compared: state fixedlight does not model was in use when the
+// frame drew (a texture, fog, blending, ...). The frame is still rendered by both backends; the
+// reports say "not comparable: uses GL_TEXTURE_2D" instead of comparing its pixels.
+struct FrameComparability {
+  std::vector<std::string> uses;  // what was in use, in order of first use: "GL_TEXTURE_2D", "glColorMask"
+  bool vertices_too = false;      // something in use also changes vertices (user clip planes)
+  bool comparable() const { return uses.empty(); }
+};
 
 struct Scene {
   std::string path;
@@ -121,6 +153,15 @@ struct Scene {
   // glutSwapBuffers/glFlush/glFinish, and at the end of the file if anything was cleared or drawn
   // after the last explicit end. There is always at least one frame.
   std::vector<std::size_t> frame_ends;
+  // One per frame.
+  std::vector<FrameComparability> frames;
+  std::vector<SceneNote> notes;
 };
+
+// Whether the engine models a call: false for the accepted but unmodelled calls (glHint,
+// glTexCoord2f, glBlendFunc, ...) and for glEnable/glDisable/glEnableClientState/
+// glDisableClientState of a capability it accepts without modelling (GL_TEXTURE_2D, GL_FOG,
+// GL_TEXTURE_COORD_ARRAY, ...). The engine ignores such a call, so its GL error is not compared.
+bool is_modelled(const Call& c);
 
 }  // namespace fl::scenes
