@@ -65,3 +65,27 @@ if(FL_FUZZ)
   target_include_directories(fl_scene_fuzz PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_options(fl_scene_fuzz PRIVATE -fsanitize=fuzzer)
 endif()
+
+# ---- the recording layer (fixedlight record): a library preloaded into GLUT programs ----
+# It links fl_scenes, so the static library is built position-independent.
+set_target_properties(fl_scenes PROPERTIES POSITION_INDEPENDENT_CODE ON)
+set(fl_record_stub_headers ${FL_GL_INCLUDE_DIR}/GL/gl.h ${FL_GL_INCLUDE_DIR}/GL/glext.h
+    ${FL_GLUT_INCLUDE_DIR}/GL/freeglut_std.h ${FL_GLUT_INCLUDE_DIR}/GL/freeglut_ext.h)
+string(REPLACE ";" "|" fl_record_stub_headers_arg "${fl_record_stub_headers}")
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/record_stubs.cpp
+  COMMAND ${CMAKE_COMMAND} -DOUTPUT=${CMAKE_CURRENT_BINARY_DIR}/record_stubs.cpp
+          -DHEADERS=${fl_record_stub_headers_arg} -P ${CMAKE_CURRENT_SOURCE_DIR}/record/gen_record_stubs.cmake
+  DEPENDS ${fl_record_stub_headers} ${CMAKE_CURRENT_SOURCE_DIR}/record/gen_record_stubs.cmake
+  COMMENT "Generating the recording layer's stubs from the GL and GLUT headers"
+  VERBATIM)
+add_library(fl-record SHARED record/recorder.cpp ${CMAKE_CURRENT_BINARY_DIR}/record_stubs.cpp)
+target_include_directories(fl-record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/record ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(fl-record PRIVATE fl_scenes ${CMAKE_DL_LIBS})
+# Only the GL and GLUT entry points are exported; everything of fixedlight's own stays inside, so
+# that nothing in the program can bind to it.
+set_target_properties(fl-record PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+target_link_options(fl-record PRIVATE -Wl,--exclude-libs,ALL)
+# The parent side (record.cpp) finds the layer it was built with.
+target_compile_definitions(fl_scenes PRIVATE FL_RECORD_LIB="$<TARGET_FILE:fl-record>")

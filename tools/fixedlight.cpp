@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 
 #include <malloc.h>
 #include <unistd.h>
@@ -19,11 +20,14 @@
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/engine_backend.h"
 #include "fixedlight/conformance/image_io.h"
+#include "fixedlight/conformance/inputs.h"
 #include "fixedlight/conformance/reference.h"
 #include "fixedlight/conformance/runner.h"
 #include "fixedlight/conformance/stress.h"
 #include "fixedlight/lighting/derive.h"
 #include "fixedlight/scenes/parser.h"
+#include "fixedlight/scenes/record.h"
+#include "fixedlight/scenes/trace_import.h"
 
 namespace fc = fl::conformance;
 
@@ -52,8 +56,47 @@ bool write_image(const std::filesystem::path& out, const Image& frame) {
   return true;
 }
 
-int run_render(const std::string& scene_path, const std::string& out, const std::string& backend, int frame,
-               bool llvmpipe_program, double time_limit) {
+// The ways in: --frames and --events for a program or a trace given instead of a scene file.
+struct InputArgs {
+  std::string frames, events;
+};
+
+// The scene file for what the user named (a scene, a C program or a trace); nullopt after
+// printing why not.
+std::optional<std::filesystem::path> prepared_scene(fc::PreparedInputs& inputs, const std::string& source,
+                                                    const char* command) {
+  try {
+    return inputs.scene_for(source);
+  } catch (const fc::InputError& e) {
+    std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+    return std::nullopt;
+  }
+}
+
+// Builds the input options from --frames/--events; nullopt after printing what is wrong.
+std::optional<fc::InputOptions> input_options(const InputArgs& a, double time_limit, const char* command) {
+  fc::InputOptions io;
+  io.time_limit_seconds = time_limit;
+  io.events = a.events;
+  if (!a.frames.empty()) {
+    try {
+      io.frames = fc::parse_frame_range(a.frames);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+      return std::nullopt;
+    }
+  }
+  return io;
+}
+
+int run_render(const std::string& source, const std::string& out, const std::string& backend, int frame,
+               bool llvmpipe_program, double time_limit, const InputArgs& input_args) {
+  const auto io = input_options(input_args, time_limit, "render");
+  if (!io) return kExitBadInput;
+  fc::PreparedInputs inputs(*io);
+  const auto prepared = prepared_scene(inputs, source, "render");
+  if (!prepared) return kExitBadInput;
+  const std::string scene_path = prepared->string();
   fl::scenes::Scene scene;
   try {
     scene = fl::scenes::load_scene(scene_path);
@@ -69,7 +112,7 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   }
   const int frames = static_cast<int>(scene.frame_ends.size());
   if (frame >= frames || frame < -1) {
-    std::cerr << fmt::format("fixedlight render: --frame {}: {} has {} frame{} (0 to {})\n", frame, scene_path,
+    std::cerr << fmt::format("fixedlight render: --frame {}: {} has {} frame{} (0 to {})\n", frame, source,
                              frames, frames == 1 ? "" : "s", frames - 1);
     return kExitBadInput;
   }
@@ -89,7 +132,7 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
       return kExitFail;
     }
     if (k >= static_cast<int>(run.frames.size())) {
-      std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", scene_path, run.frames.size());
+      std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", source, run.frames.size());
       return kExitFail;
     }
     const fl::raster::Framebuffer& fb = run.frames[k];
@@ -102,12 +145,12 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   ro.time_limit_seconds = time_limit;
   const fc::ReferenceRun run = fc::run_reference(scene_path, ro);
   if (run.status != fc::ReferenceRun::Status::Ok) {
-    std::cerr << fmt::format("fixedlight render: {}: the reference {}: {}\n", scene_path, fc::status_name(run.status),
+    std::cerr << fmt::format("fixedlight render: {}: the reference {}: {}\n", source, fc::status_name(run.status),
                              run.message);
     return run.status == fc::ReferenceRun::Status::BadInput ? kExitBadInput : kExitFail;
   }
   if (k >= static_cast<int>(run.frames.size())) {
-    std::cerr << fmt::format("fixedlight render: {}: the reference returned {} frames\n", scene_path, run.frames.size());
+    std::cerr << fmt::format("fixedlight render: {}: the reference returned {} frames\n", source, run.frames.size());
     return kExitFail;
   }
   const fc::Frame& f = run.frames[k];
@@ -117,9 +160,17 @@ int run_render(const std::string& scene_path, const std::string& out, const std:
   return kExitOk;
 }
 
-int run_compare(const std::string& scene_path, const std::string& driver, const std::string& json_path,
-                const std::string& report_dir, double time_limit, const std::vector<std::string>& variations) {
+int run_compare(const std::string& source, const std::string& driver, const std::string& json_path,
+                const std::string& report_dir, double time_limit, const std::vector<std::string>& variations,
+                const InputArgs& input_args) {
+  const auto io = input_options(input_args, time_limit, "compare");
+  if (!io) return kExitBadInput;
+  fc::PreparedInputs inputs(*io);
+  const auto prepared = prepared_scene(inputs, source, "compare");
+  if (!prepared) return kExitBadInput;
+  const std::filesystem::path scene_path = *prepared;
   fc::CompareOptions o;
+  if (scene_path != source) o.source = source;
   o.keep_images = !report_dir.empty();
   o.driver = parse_driver(driver);
   o.time_limit_seconds = time_limit;
@@ -231,6 +282,81 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   return s.ok() ? kExitOk : kExitFail;
 }
 
+// Writes a scene made from a program or a trace: to the file (whole or not at all), or stdout.
+int write_scene_text(const std::string& out, const std::string& text, const char* command) {
+  if (out.empty() || out == "-") {
+    std::cout << text << std::flush;
+    return kExitOk;
+  }
+  try {
+    fc::write_file_atomically(out, text);
+  } catch (const std::exception& e) {
+    std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+    return kExitFail;
+  }
+  return kExitOk;
+}
+
+struct RecordArgs {
+  std::vector<std::string> command;
+  std::string out, frames, events;
+  double time_limit = 60.0;
+};
+
+int run_record(const RecordArgs& a) {
+  fl::scenes::RecordOptions ro;
+  ro.command = a.command;
+  ro.events = a.events;
+  ro.time_limit_seconds = a.time_limit;
+  if (!a.frames.empty()) {
+    try {
+      const fc::FrameRange r = fc::parse_frame_range(a.frames);
+      ro.first_frame = r.first;
+      ro.frames = r.count();
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "fixedlight record: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  const fl::scenes::RecordResult r = fl::scenes::record_program(ro);
+  if (!r.ok) {
+    std::cerr << "fixedlight record: " << r.message << "\n";
+    if (!r.program_output.empty()) std::cerr << "the program printed:\n" << r.program_output;
+    return kExitBadInput;
+  }
+  const int code = write_scene_text(a.out, r.scene_text, "record");
+  if (code == kExitOk && !a.out.empty() && a.out != "-")
+    std::cerr << fmt::format("{}: {} frame{} recorded\n", a.out, r.frames, r.frames == 1 ? "" : "s");
+  return code;
+}
+
+struct ImportArgs {
+  std::string trace, out, frames;
+};
+
+int run_import(const ImportArgs& a) {
+  fl::scenes::TraceImportOptions io;
+  if (!a.frames.empty()) {
+    try {
+      const fc::FrameRange r = fc::parse_frame_range(a.frames);
+      io.first_frame = r.first;
+      io.last_frame = r.last.value_or(-1);
+    } catch (const std::invalid_argument& e) {
+      std::cerr << "fixedlight import: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+  }
+  const fl::scenes::TraceImportResult r = fl::scenes::import_trace(a.trace, io);
+  if (!r.ok) {
+    std::cerr << "fixedlight import: " << r.message << "\n";
+    return kExitBadInput;
+  }
+  const int code = write_scene_text(a.out, r.scene_text, "import");
+  if (code == kExitOk && !a.out.empty() && a.out != "-")
+    std::cerr << fmt::format("{}: {} frame{} imported\n", a.out, r.frames, r.frames == 1 ? "" : "s");
+  return code;
+}
+
 struct BenchArgs {
   std::vector<std::string> scenes;
   int repeats = 5;
@@ -329,8 +455,14 @@ int main(int argc, char** argv) {
   int frame = -1;
   double time_limit = 120.0;
 
+  const char* kInputHelp = "Scene file (.scn), C program (.c: compiled and recorded) or apitrace trace (.trace)";
+  const char* kFramesHelp = "A program or trace: the frames to take, N (the first N) or A-B (from 0)";
+  const char* kEventsHelp = "A program: its events file (default: PROGRAM.events beside PROGRAM.c)";
+  InputArgs input_args;
   CLI::App* render = app.add_subcommand("render", "Render one frame of a scene to RGBA8 PNG or float OpenEXR");
-  render->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
+  render->add_option("scene", scene, kInputHelp)->required()->check(CLI::ExistingFile);
+  render->add_option("--frames", input_args.frames, kFramesHelp);
+  render->add_option("--events", input_args.events, kEventsHelp)->check(CLI::ExistingFile);
   render->add_option("-o,--output", out, "Output image: .png (RGBA8, top row first) or .exr (float RGBA + Z)")
       ->required();
   render->add_option("--backend", backend, "Who renders: the engine (default) or Mesa's OSMesa")
@@ -343,7 +475,9 @@ int main(int argc, char** argv) {
                    "Engine: light vertices as softpipe's tgsi_exec does (default: as llvmpipe's JIT, whose pixels the rasterizer reproduces)");
 
   CLI::App* compare = app.add_subcommand("compare", "Run a scene through the engine and OSMesa and diff them");
-  compare->add_option("scene", scene, "Scene file (.scn)")->required()->check(CLI::ExistingFile);
+  compare->add_option("scene", scene, kInputHelp)->required()->check(CLI::ExistingFile);
+  compare->add_option("--frames", input_args.frames, kFramesHelp);
+  compare->add_option("--events", input_args.events, kEventsHelp)->check(CLI::ExistingFile);
   compare->add_option("--driver", driver, "The reference's gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}));
   compare->add_option("--json", json, "Also write every figure as JSON to this file");
@@ -359,7 +493,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> conform_paths;
   std::string report;
   CLI::App* conform = app.add_subcommand("conform", "Compare every scene of the corpus (or the given ones) and summarise");
-  conform->add_option("scenes", conform_paths, "Scene files or folders (default: scenes/corpus)");
+  conform->add_option("scenes", conform_paths,
+                      "Scene files, C programs, traces, or folders of them (default: scenes/corpus)");
   conform->add_option("--driver", driver, "The reference's gallium driver, or both")
       ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
   conform->add_option("--report", report, "Write a report folder (summary and per-scene JSON)");
@@ -372,6 +507,24 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 256));
   conform->add_option("--shard", conform_out.shard,
                       "Run only shard K of N (K/N): every N-th scene from the K-th, a deterministic split for CI");
+
+  RecordArgs record_args;
+  CLI::App* record = app.add_subcommand(
+      "record", "Run a GLUT program with the recording layer and write the scene it draws (no X server needed)");
+  record->add_option("-o,--output", record_args.out, "The scene file to write (default: standard output)");
+  record->add_option("--frames", record_args.frames, "Frames to record: N (the first N) or A-B (default: 1 + one per event)");
+  record->add_option("--events", record_args.events, "Keyboard, mouse and menu events for the program, one per line")
+      ->check(CLI::ExistingFile);
+  record->add_option("--time-limit", record_args.time_limit, "Seconds the program may run (default 60)")
+      ->check(CLI::Range(0.001, 1e7));
+  record->add_option("command", record_args.command, "The program and its arguments, after --")->required();
+
+  ImportArgs import_args;
+  CLI::App* import = app.add_subcommand("import", "Read an apitrace trace and write the scene it holds");
+  import->add_option("trace", import_args.trace, "The trace (.trace, apitrace's binary format)")
+      ->required()->check(CLI::ExistingFile);
+  import->add_option("-o,--output", import_args.out, "The scene file to write (default: standard output)");
+  import->add_option("--frames", import_args.frames, "Frames to take: N (the first N) or A-B (from 0; default all)");
 
   BenchArgs bench_args;
   CLI::App* bench = app.add_subcommand("bench", "Time every mode against its error, side by side with OSMesa");
@@ -404,8 +557,10 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program, time_limit);
-  if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations);
+  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program, time_limit, input_args);
+  if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations, input_args);
+  if (record->parsed()) return run_record(record_args);
+  if (import->parsed()) return run_import(import_args);
   conform_out.report = report;
   if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
   if (bench->parsed()) return run_bench(bench_args);

@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ostream>
+#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -85,6 +86,13 @@ void mark_not_comparable(std::vector<PixelDiff>& pixels, const std::vector<Scene
 
 }  // namespace
 
+static void name_comparison(SceneComparison& c, const std::filesystem::path& scene_file, const CompareOptions& options) {
+  const std::filesystem::path& shown = options.source.empty() ? scene_file : options.source;
+  c.scene = shown.string();
+  c.scene_name = shown.filename().string();
+  c.scene_file = scene_file.string();
+}
+
 std::string not_comparable_summary(const SceneComparison& c) {
   if (c.not_comparable.empty()) return "";
   std::string out = fmt::format("{} of {} frame{} not comparable (", c.not_comparable.size(), c.frames,
@@ -112,8 +120,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     scene = scenes::load_scene(scene_file);
   } catch (const scenes::ParseError& e) {
     SceneComparison c;
-    c.scene = scene_file.string();
-    c.scene_name = scene_file.filename().string();
+    name_comparison(c, scene_file, options);
     c.driver = options.driver;
     c.verdict = Verdict::Error;
     c.reason = e.what();
@@ -128,8 +135,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
 SceneComparison compare_with_reference(const std::filesystem::path& scene_file, const scenes::Scene& scene,
                                        const ReferenceRun& ref, const CompareOptions& options) {
   SceneComparison c;
-  c.scene = scene_file.string();
-  c.scene_name = scene_file.filename().string();
+  name_comparison(c, scene_file, options);
   c.driver = options.driver;
   c.width = scene.window_width;
   c.height = scene.window_height;
@@ -543,6 +549,13 @@ std::vector<std::filesystem::path> write_comparison_report(const std::filesystem
   print_comparison(text, c);
   write_file_atomically(file("comparison.txt"), text.str());
   write_file_atomically(file("comparison.json"), comparison_json(c).dump(2) + "\n");
+  // A scene made from a program or a trace goes with the report: it is what was compared.
+  if (!c.scene_file.empty() && c.scene_file != c.scene) {
+    std::ifstream in(c.scene_file, std::ios::binary);
+    std::stringstream scene;
+    scene << in.rdbuf();
+    if (in) write_file_atomically(file("scene.scn"), scene.str());
+  }
   const std::size_t frames = std::max(c.engine_images.size(), c.reference_images.size());
   for (std::size_t k = 0; k < frames; ++k) {
     if (k < c.reference_images.size())

@@ -67,30 +67,6 @@ bool is_shape(Fn f) {
 
 }  // namespace
 
-scenes::ShapeMesh shape_for_call(const Call& c, double* first_solid_teapot, double* first_wire_teapot) {
-  const auto r = [&](int i) { return c.args[i].real; };
-  const auto n = [&](int i) { return static_cast<int>(c.args[i].integer); };
-  switch (c.fn) {
-    case Fn::glutSolidSphere: return scenes::glut_solid_sphere(r(0), n(1), n(2));
-    case Fn::glutWireSphere: return scenes::glut_wire_sphere(r(0), n(1), n(2));
-    case Fn::glutSolidTorus: return scenes::glut_solid_torus(r(0), r(1), n(2), n(3));
-    case Fn::glutWireTorus: return scenes::glut_wire_torus(r(0), r(1), n(2), n(3));
-    case Fn::glutSolidCube: return scenes::glut_solid_cube(r(0));
-    case Fn::glutWireCube: return scenes::glut_wire_cube(r(0));
-    case Fn::glutSolidCone: return scenes::glut_solid_cone(r(0), r(1), n(2), n(3));
-    case Fn::glutWireCone: return scenes::glut_wire_cone(r(0), r(1), n(2), n(3));
-    case Fn::glutSolidTeapot:
-      // freeglut computes teapot normals once per process, at the first call's size.
-      if (*first_solid_teapot != *first_solid_teapot) *first_solid_teapot = r(0);  // NaN: unset
-      return scenes::glut_solid_teapot(r(0), *first_solid_teapot);
-    case Fn::glutWireTeapot:
-      if (*first_wire_teapot != *first_wire_teapot) *first_wire_teapot = r(0);
-      return scenes::glut_wire_teapot(r(0), *first_wire_teapot);
-    default:
-      return {};
-  }
-}
-
 ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptions& options) {
   ReplayLog log;
   log.errors.reserve(scene.calls.size());
@@ -118,7 +94,7 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
       throw TimeLimitExceeded(fmt::format("{}: stopped before this call: the scene ran past its time limit of {} s",
                                           c.where.str(), options.time_limit_seconds));
     if (is_shape(c.fn)) {
-      const scenes::ShapeMesh mesh = shape_for_call(c, &first_solid_teapot, &first_wire_teapot);
+      const scenes::ShapeMesh mesh = scenes::glut_shape(c, &first_solid_teapot, &first_wire_teapot);
       if (!mesh.draws.empty() && !inside_begin) {
         // freeglut's GL 1.1 client-array sequence (see glut_shapes.h).
         const uint32_t pos = add_array(shape_arrays, ElementType::Float, mesh.positions);

@@ -23,7 +23,9 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
     if (std::filesystem::is_directory(path)) {
       std::vector<std::filesystem::path> found;
       for (const auto& e : std::filesystem::directory_iterator(path))
-        if (e.is_regular_file() && e.path().extension() == ".scn") found.push_back(e.path());
+        if (e.is_regular_file() && (e.path().extension() == ".scn" || e.path().extension() == ".c" ||
+                                    e.path().extension() == ".trace"))
+          found.push_back(e.path());
       std::sort(found.begin(), found.end());
       out.insert(out.end(), found.begin(), found.end());
     } else if (std::filesystem::is_regular_file(path)) {
@@ -53,6 +55,7 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
     for (const auto& scene : scenes) jobs.push_back({d, &scene});
   RunSummary s;
   s.results.resize(jobs.size());
+  PreparedInputs inputs(options.inputs);
   std::mutex mutex;  // guards the summary's counters, report errors and the progress callback
   std::size_t done = 0;
   std::atomic<std::size_t> next{0};
@@ -62,7 +65,18 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
       o.driver = jobs[i].driver;
       o.time_limit_seconds = options.time_limit_seconds;
       o.keep_images = !options.report_dir.empty();
-      SceneComparison c = compare_scene(*jobs[i].scene, o);
+      SceneComparison c;
+      try {
+        const std::filesystem::path scene = inputs.scene_for(*jobs[i].scene);
+        if (scene != *jobs[i].scene) o.source = *jobs[i].scene;
+        c = compare_scene(scene, o);
+      } catch (const InputError& e) {
+        c.scene = jobs[i].scene->string();
+        c.scene_name = jobs[i].scene->filename().string();
+        c.driver = o.driver;
+        c.verdict = Verdict::Error;
+        c.reason = e.what();
+      }
       // Every comparison's pictures, written now so that the frames of a whole run are never
       // held at once.
       std::string report_error;

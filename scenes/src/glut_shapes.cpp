@@ -4,6 +4,7 @@
 // the project builds with -ffp-contract=off and without fast-math, so these are exact IEEE
 // operations just like in Debian's libglut. Do not "simplify" the arithmetic.
 #include "fixedlight/scenes/glut_shapes.h"
+#include "fixedlight/scenes/scene.h"
 
 #include <math.h>  // ::sincos (GNU), the very libm entry point freeglut's compiled code calls
 
@@ -653,6 +654,30 @@ ShapeMesh glut_wire_teapot(double size, double first_call_size) {
     }
   }
   return m;
+}
+
+ShapeMesh glut_shape(const Call& c, double* first_solid_teapot, double* first_wire_teapot) {
+  const auto r = [&](int i) { return c.args[i].real; };
+  const auto n = [&](int i) { return static_cast<int>(c.args[i].integer); };
+  switch (c.fn) {
+    case Fn::glutSolidSphere: return glut_solid_sphere(r(0), n(1), n(2));
+    case Fn::glutWireSphere: return glut_wire_sphere(r(0), n(1), n(2));
+    case Fn::glutSolidTorus: return glut_solid_torus(r(0), r(1), n(2), n(3));
+    case Fn::glutWireTorus: return glut_wire_torus(r(0), r(1), n(2), n(3));
+    case Fn::glutSolidCube: return glut_solid_cube(r(0));
+    case Fn::glutWireCube: return glut_wire_cube(r(0));
+    case Fn::glutSolidCone: return glut_solid_cone(r(0), r(1), n(2), n(3));
+    case Fn::glutWireCone: return glut_wire_cone(r(0), r(1), n(2), n(3));
+    case Fn::glutSolidTeapot:
+      // freeglut computes teapot normals once per process, at the first call's size.
+      if (*first_solid_teapot != *first_solid_teapot) *first_solid_teapot = r(0);  // NaN: unset
+      return glut_solid_teapot(r(0), *first_solid_teapot);
+    case Fn::glutWireTeapot:
+      if (*first_wire_teapot != *first_wire_teapot) *first_wire_teapot = r(0);
+      return glut_wire_teapot(r(0), *first_wire_teapot);
+    default:
+      return {};
+  }
 }
 
 }  // namespace fl::scenes

@@ -20,6 +20,9 @@ namespace fl::conformance {
 
 struct CompareOptions {
   Driver driver = Driver::Llvmpipe;
+  // The file the user named when the scene was made from it (a program or a trace): the
+  // comparison is reported under that name. Empty: the scene file itself.
+  std::filesystem::path source;
   double time_limit_seconds = 120.0;
   // lighting::Variation bits for the engine: to explore how a reference quirk explains a
   // difference (`fixedlight compare --variation NAME`); never set by the conformance runner.
@@ -37,8 +40,9 @@ enum class Verdict { Pass, Fail, KnownDefect, Error };
 std::string_view verdict_name(Verdict v);
 
 struct SceneComparison {
-  std::string scene;                // the path as given
+  std::string scene;                // the path as given (the program or trace a scene was made from)
   std::string scene_name;           // file name
+  std::string scene_file;           // the scene file replayed (made from `scene` for a program or trace)
   int width = 0, height = 0;
   std::size_t calls = 0, frames = 0;
   Driver driver = Driver::Llvmpipe;

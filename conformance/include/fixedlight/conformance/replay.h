@@ -56,9 +56,5 @@ class TimeLimitExceeded : public std::runtime_error {
 // Replays the whole scene into the backend.
 ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptions& options = {});
 
-// The ShapeMesh a GLUT call draws (freeglut 3.4 tessellation); `first_teapot_size` carries the
-// size of the first solid/wire teapot of the scene, on which freeglut's teapot normals depend.
-scenes::ShapeMesh shape_for_call(const scenes::Call& c, double* first_solid_teapot,
-                                 double* first_wire_teapot);
 
 }  // namespace fl::conformance

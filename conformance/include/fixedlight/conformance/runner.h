@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fixedlight/conformance/compare.h"
+#include "fixedlight/conformance/inputs.h"
 
 namespace fl::conformance {
 
@@ -18,10 +19,12 @@ struct RunnerOptions {
   // The report folder (empty: none). Every comparison gets its pictures there as it finishes
   // (scenes/<scene>.<driver>/, see write_comparison_report); write_report adds the rest.
   std::filesystem::path report_dir;
+  // Programs (.c) and traces (.trace) among the scenes become scenes first (inputs.h).
+  InputOptions inputs;
 };
 
-// Expands folders into their *.scn files (sorted), keeps files as given; throws on a path that
-// does not exist.
+// Expands folders into their *.scn, *.c and *.trace files (sorted), keeps files as given; throws
+// on a path that does not exist.
 std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>& paths);
 
 // `--shard K/N`: the scenes at positions K-1, K-1+N, K-1+2N, ... of the list: a deterministic

@@ -104,4 +104,10 @@ ShapeMesh glut_wire_teapot(double size);
 ShapeMesh glut_solid_teapot(double size, double first_call_size);
 ShapeMesh glut_wire_teapot(double size, double first_call_size);
 
+// The ShapeMesh a GLUT shape call of the scene language draws (Fn::glutSolidSphere, ...); the
+// first solid and wire teapot sizes of the stream (NaN until then) are kept in the two doubles,
+// as freeglut computes its teapot normals once per process. Empty for any other call.
+struct Call;
+ShapeMesh glut_shape(const Call& c, double* first_solid_teapot, double* first_wire_teapot);
+
 }  // namespace fl::scenes
