@@ -2,7 +2,10 @@
 file(GLOB scenes_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 add_library(fl_scenes STATIC ${scenes_sources})
 target_include_directories(fl_scenes PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(fl_scenes PUBLIC )
+# Traces: apitrace's Snappy chunks (libsnappy) and gzip (zlib).
+find_library(FL_SNAPPY_LIBRARY snappy REQUIRED)
+find_package(ZLIB REQUIRED)
+target_link_libraries(fl_scenes PUBLIC ${FL_SNAPPY_LIBRARY} ZLIB::ZLIB)
 
 file(GLOB scenes_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
 if(scenes_tests)

@@ -63,6 +63,28 @@ std::string meaning_of(const Term& term, double scale) {
   return fmt::format("OSMesa's colour has this term x {:.6g}", k);
 }
 
+// The colour's part proportional to one material colour property, channel by channel: another
+// value of that property changes the colour by exactly (new / old - 1) x this part.
+struct MaterialPart {
+  const char* name;
+  Vec4f value;
+  Vec3d part;
+  bool tracked;
+};
+std::vector<MaterialPart> material_parts(const VertexTerms& t) {
+  Vec3d ambient = t.scene_ambient, diffuse{}, specular{};
+  for (int i = 0; i < t.lights; ++i) {
+    ambient = ambient + t.light[i].ambient;
+    diffuse = diffuse + t.light[i].diffuse;
+    specular = specular + t.light[i].specular;
+  }
+  std::vector<MaterialPart> parts = {{"emission", t.material.emission, t.emission, t.color_tracked[0]},
+                                     {"ambient", t.material.ambient, ambient, t.color_tracked[1]},
+                                     {"diffuse", t.material.diffuse, diffuse, t.color_tracked[2]}};
+  if (!t.separate_specular) parts.push_back({"specular", t.material.specular, specular, t.color_tracked[3]});
+  return parts;
+}
+
 void explain(Attribution& a) {
   const VertexTerms& t = a.terms;
   const Vec4f& ref = a.pair.reference.color;
@@ -113,6 +135,31 @@ void explain(Attribution& a) {
       if (!term.factor.empty() && implied >= -1e-6 && implied <= term.factor_max + 1e-6) plausibility = 0;
       else if (std::abs(std::abs(scale) - 1.0) < 0.02) plausibility = 1;
       fits.push_back({{term.name, scale, residual, meaning_of(term, scale)}, plausibility});
+    }
+    // A material colour property with other values (in [0, 1]): the channels may move apart,
+    // which no single scaled term does. Tried after the terms: three channels fit almost anything.
+    for (const MaterialPart& m : material_parts(t)) {
+      Vec3d implied{};
+      double residual2 = 0.0;
+      bool plausible = true, any = false;
+      for (int c = 0; c < 3; ++c) {
+        if (!usable[c]) continue;
+        const double old = m.value[c];
+        if (old == 0.0 || m.part[c] == 0.0) {
+          residual2 += delta[c] * delta[c];
+          implied[c] = old;
+          continue;
+        }
+        implied[c] = old * (1.0 + delta[c] / m.part[c]);
+        plausible = plausible && implied[c] >= -1e-6 && implied[c] <= 1.0 + 1e-6;
+        any = true;
+      }
+      if (!any || !plausible) continue;
+      const std::string face = t.face == lighting::kFront ? "front" : "back";
+      std::string meaning = fmt::format("as if the {} {} material were {} instead of {}", face, m.name,
+                                        rgb_text(implied), rgb_text({m.value.x, m.value.y, m.value.z}));
+      if (m.tracked) meaning += " (which colour material makes it track, so: a stale material instead of the colour)";
+      fits.push_back({{fmt::format("{} material {}", face, m.name), 0.0, std::sqrt(residual2), meaning}, 3});
     }
     const double tolerance = 0.05 * size + 1e-6;
     auto fits_well = [&](const Fit& f) { return f.candidate.residual <= tolerance; };

@@ -228,6 +228,7 @@ struct EngineBackend<A>::StateBefore {
   bool outside_begin_end = true;
   bool color_keeps_alpha = false;  // a glColor3 call that leaves vbo's stored alpha in place
   std::optional<lighting::LightingState> lighting;  // captured for VboEffect::IfChanged
+  std::optional<lighting::MaterialUpdate> material;  // what a glMaterial call writes
   raster::RasterState raster;
   Mat4<Scalar<A>> modelview, projection;  // the elements only, as Mesa's memcmp of GLmatrix::m
 };
@@ -272,6 +273,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
           e = lighting::material_iv<float>(m.lighting(), face, pname, typed<int32_t>(c.args[2], arrays), &u);
         }
         if (e != GLError::NoError) break;
+        before->material = u;
         for (int bit = 0; bit < 2 * lighting::kMaterialProperties; ++bit) {
           if (!(u.mask & (1u << bit))) continue;
           const auto property = static_cast<lighting::MaterialProperty>(bit / 2);
@@ -284,7 +286,11 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
       break;
     }
     case VboEffect::Always:
-      if (!inside) vbo_flush();
+      if (!inside) {
+        vbo_flush();
+        // FLUSH_FOR_DRAW with only FLUSH_UPDATE_CURRENT owed: the template is copied, a flush owed.
+        if (c.fn == Fn::DrawArrays || c.fn == Fn::DrawElements) flush_current();
+      }
       break;
     case VboEffect::IfChanged:
       if (!inside) {
@@ -304,7 +310,10 @@ void EngineBackend<A>::vbo_after(const Call& c, const StateBefore& before, GLErr
   const auto& m = machine_;
   switch (vbo_effect(c.fn)) {
     case VboEffect::Begin:
-      if (error == GLError::NoError && vbo_.begin()) flush_pending();
+      if (error != GLError::NoError) break;
+      // _mesa_Begin isolates attributes set outside glBegin/glEnd: FLUSH_STORED_VERTICES.
+      if (vbo_.begin_resets()) template_reset(true);
+      if (vbo_.begin()) flush_pending();
       break;
     case VboEffect::End:
       if (error == GLError::NoError) vbo_.end();
@@ -345,6 +354,17 @@ void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster:
     }
   }
   if (options_.keep_draws) draws_.push_back(std::move(*d));
+}
+
+template <Arithmetic A>
+void EngineBackend<A>::template_copy() {
+  // GL 2.1 2.14.3: the tracked properties take the current colour at glEnable(GL_COLOR_MATERIAL)
+  // and keep following it. Known reference defect color-material-enable-keeps-pending-material:
+  // Mesa's FLUSH_CURRENT copies vbo's template without resetting it, and the next flush copies it
+  // again, bringing back a glMaterial made before the enable.
+  if (!(options_.variations & lighting::kMesaVboTemplateReapplied)) return;
+  if (!template_.color && template_.mask == 0) return;
+  machine_.vbo_copy_to_current(template_.color, template_.material, template_.mask);
 }
 
 template <Arithmetic A>
@@ -409,6 +429,23 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   auto& m = machine_;
   const auto n = [&](int i) { return c.args[i].integer; };
   const auto u = [&](int i) { return static_cast<uint32_t>(c.args[i].integer); };
+  // enable.c GL_COLOR_MATERIAL and light.c _mesa_ColorMaterial, when they change something:
+  // FLUSH_VERTICES, then FLUSH_CURRENT (for glColorMaterial only while enabled), before the
+  // tracked properties take the current colour.
+  if (!m.inside_begin_end()) {
+    const auto& cm = m.lighting().color_material;
+    const bool toggles = (c.fn == Fn::Enable || c.fn == Fn::Disable) && u(0) == GL_COLOR_MATERIAL &&
+                         cm.enabled != (c.fn == Fn::Enable);
+    bool switches = false;
+    if (c.fn == Fn::ColorMaterial && cm.enabled && (u(0) != cm.face || u(1) != cm.mode)) {
+      GLError e = GLError::NoError;
+      switches = lighting::color_material_mask(u(0), u(1), &e) != 0 && e == GLError::NoError;
+    }
+    if (toggles || switches) {
+      vbo_flush();
+      flush_current();
+    }
+  }
   const auto r = [&](int i) { return c.args[i].real; };
   const auto f = [&](int i) { return static_cast<float>(c.args[i].real); };
   std::optional<raster::ProcessedDraw<A>> drawn_out;
@@ -489,7 +526,10 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     case Fn::Ortho: record(m.ortho(r(0), r(1), r(2), r(3), r(4), r(5))); break;
     // ---- immediate mode
     case Fn::Begin: record(m.begin(u(0))); break;
-    case Fn::End: record(m.end(&drawn_out)); break;
+    case Fn::End:
+      m.set_vbo_color_in_format(vbo_.components(VboModel::kColor) > 0);
+      record(m.end(&drawn_out));
+      break;
     case Fn::Vertex2f: case Fn::Vertex2d: m.vertex(T(r(0)), T(r(1)), T(0), T(1)); break;
     case Fn::Vertex3f: case Fn::Vertex3d: m.vertex(T(r(0)), T(r(1)), T(r(2)), T(1)); break;
     case Fn::Vertex4f: case Fn::Vertex4d: m.vertex(T(r(0)), T(r(1)), T(r(2)), T(r(3))); break;
@@ -572,6 +612,18 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   // before restoring an earlier one).
   const GLError error = error_;
   if (error_before != GLError::NoError) error_ = error_before;
+  // What the call wrote into vbo's template.
+  if (error == GLError::NoError) {
+    const bool outside = before.outside_begin_end;
+    if (color_components(c.fn) || (c.fn == Fn::ArrayElement && m.color_array().enabled)) {
+      template_.color = m.current_color();
+      template_.update_current |= outside;
+    } else if (before.material) {
+      lighting::apply_material(template_.material, *before.material);
+      template_.mask |= before.material->mask;
+      template_.update_current |= outside;
+    }
+  }
   vbo_after(c, before, error);
   if (const int color_size = color_components(c.fn)) {
     if (color_size == 4) vbo_color_alpha_ = m.current_color().w;

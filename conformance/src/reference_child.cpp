@@ -138,6 +138,7 @@ class OsmesaBackend : public Backend {
       case Fn::ReadBuffer: glReadBuffer(u(0)); break;
       case Fn::PixelStorei: glPixelStorei(u(0), n(1)); break;
       case Fn::PixelStoref: glPixelStoref(u(0), f(1)); break;
+      case Fn::ClearIndex: glClearIndex(f(0)); break;
       case Fn::TexCoord1f: glTexCoord1f(f(0)); break;
       case Fn::TexCoord2f: glTexCoord2f(f(0), f(1)); break;
       case Fn::TexCoord3f: glTexCoord3f(f(0), f(1), f(2)); break;

@@ -88,6 +88,7 @@ constexpr VariationName kVariationNames[] = {
     {kLlvmpipeSignedArrayNormalization, "llvmpipe-signed-array-normalization"},
     {kLlvmpipeNineVertexTriangles, "llvmpipe-nine-vertex-triangles"},
     {kMesaVboColor3KeepsAlpha, "mesa-vbo-color3-keeps-alpha"},
+    {kMesaVboTemplateReapplied, "mesa-vbo-template-reapplied"},
     {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
 };
 }  // namespace
@@ -213,7 +214,7 @@ LightingKey make_key(const LightingState& s, const ModelviewForLighting<Scalar<A
   k.local_viewer = s.model.local_viewer;
   k.two_side = s.model.two_side;
   k.separate_specular = s.model.separate_specular;
-  k.color_material = s.color_material.enabled ? s.color_material.tracked : 0;
+  k.color_material = s.color_material.enabled && !batch.color_material_from_state ? s.color_material.tracked : 0;
   k.per_vertex_material = batch.per_vertex_material;
   bool positional_or_spot = false;
   for (int i = 0; i < kMaxLights; ++i) {

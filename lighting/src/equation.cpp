@@ -348,6 +348,12 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
   const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
 
   const Material m = material_at(d, pvm, v, face);
+  t.material = m;
+  const MaterialMask cm = d.key.color_material;
+  t.color_tracked[0] = cm & material_bit(MaterialProperty::Emission, face);
+  t.color_tracked[1] = cm & material_bit(MaterialProperty::Ambient, face);
+  t.color_tracked[2] = cm & material_bit(MaterialProperty::Diffuse, face);
+  t.color_tracked[3] = cm & material_bit(MaterialProperty::Specular, face);
   t.emission = rgb(m.emission);
   t.scene_ambient = mul(rgb(m.ambient), d.model_ambient.xyz());
   t.alpha = double(m.diffuse.w);

@@ -447,11 +447,15 @@ GLError Machine<A>::end(std::optional<ProcessedDraw<A>>* out) {
   // A primitive of more vertices than the stages' per-vertex buffers can hold in the memory
   // available: GL_OUT_OF_MEMORY (GL 2.1 2.5), refused before allocating them; nothing is drawn.
   const bool fits = held_draw_fits(pending_.size());
+  processing_immediate_ = true;
   if (fits) process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  processing_immediate_ = false;
   const GLError error = fits ? GLError::NoError : GLError::OutOfMemory;
   // The material and the colour-tracked properties keep their last values after End.
   lighting_.material = pending_materials_.back();
-  track_current_color();
+  // (With the variation of color-material-enable-keeps-pending-material, Mesa's vbo tracks the
+  // colour at its next copy of the template instead, if the colour changed.)
+  if (!(variations_ & lighting::kMesaVboTemplateReapplied)) track_current_color();
   return error;
 }
 
@@ -471,7 +475,34 @@ void Machine<A>::normal(T x, T y, T z) {
 template <Arithmetic A>
 void Machine<A>::color(const Vec4f& rgba) {
   current_color_ = rgba;
-  if (!in_begin_end_) track_current_color();
+  if (in_begin_end_) return;
+  // GL 2.1 2.14.3: the tracked properties follow the colour at once. Known reference defect
+  // color-material-enable-keeps-pending-material: Mesa's vbo holds the colour in its template and
+  // the properties follow it at the next copy, and only if it differs (vbo_copy_to_current).
+  if (variations_ & lighting::kMesaVboTemplateReapplied) return;
+  track_current_color();
+}
+
+template <Arithmetic A>
+void Machine<A>::vbo_copy_to_current(const std::optional<Vec4f>& color, const lighting::MaterialPair& material,
+                                     lighting::MaterialMask mask) {
+  bool color_changed = false;
+  if (color && std::memcmp(&*color, &vbo_current_color_, sizeof vbo_current_color_) != 0) {
+    current_color_ = vbo_current_color_ = *color;
+    color_changed = true;
+  }
+  for (int face = 0; face < 2; ++face) {
+    lighting::Material& to = lighting_.material[face];
+    const lighting::Material& from = material[face];
+    using P = lighting::MaterialProperty;
+    if (mask & lighting::material_bit(P::Ambient, face)) to.ambient = from.ambient;
+    if (mask & lighting::material_bit(P::Diffuse, face)) to.diffuse = from.diffuse;
+    if (mask & lighting::material_bit(P::Specular, face)) to.specular = from.specular;
+    if (mask & lighting::material_bit(P::Emission, face)) to.emission = from.emission;
+    if (mask & lighting::material_bit(P::Shininess, face)) to.shininess = from.shininess;
+    if (mask & lighting::material_bit(P::ColorIndexes, face)) to.color_indexes = from.color_indexes;
+  }
+  if (color_changed) track_current_color();
 }
 
 template <Arithmetic A>
@@ -880,6 +911,8 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   traits.threads = lighting_threads_;
   traits.gallivm = llvmpipe_program_;
   traits.gallivm_fused = cpu_has_fma();
+  const bool color_varies = processing_immediate_ ? vbo_color_in_format_ : color_array_.enabled;
+  traits.color_material_from_state = (variations_ & lighting::kMesaVboTemplateReapplied) && !color_varies;
   const auto derived = lighting::derive<A>(lighting_, mv, traits);
   d.key = derived.key;
 

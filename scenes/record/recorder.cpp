@@ -38,6 +38,7 @@
 #include "fixedlight/scenes/events.h"
 #include "fixedlight/scenes/glut_shapes.h"
 #include "fixedlight/scenes/program_stream.h"
+#include "call_table.h"
 #include "record_stubs.h"
 
 // freeglut_ext.h's values, which freeglut_std.h does not define.
@@ -76,7 +77,7 @@ struct Recorder {
   bool size_given = false;
   unsigned display_mode = GLUT_RGBA | GLUT_SINGLE;
   int windows = 0;
-  bool drew = false;  // a GL call has been recorded (the window size is fixed from then on)
+  bool drew = false;  // something has been cleared or drawn (the window size is fixed from then on)
 
   // OSMesa, opened privately so that its GL entry points never shadow the program's.
   void* osmesa = nullptr;
@@ -164,7 +165,7 @@ ProgramArg pa(T v) {
 void record(Fn fn, std::initializer_list<ProgramArg> args) {
   Recorder& r = rec();
   if (!r.active || r.finished || !r.stream) return;
-  r.drew = true;
+  if (scenes::detail::call_info(fn).flags & scenes::detail::kDraws) r.drew = true;
   try {
     r.stream->call(fn, args);
   } catch (const std::exception& e) {
@@ -540,6 +541,7 @@ FL_REC(glDrawBuffer, DrawBuffer, (GLenum a), a)
 FL_REC(glReadBuffer, ReadBuffer, (GLenum a), a)
 FL_REC(glPixelStorei, PixelStorei, (GLenum a, GLint b), a, b)
 FL_REC(glPixelStoref, PixelStoref, (GLenum a, GLfloat b), a, b)
+FL_REC(glClearIndex, ClearIndex, (GLfloat a), a)
 FL_REC(glTexCoord1f, TexCoord1f, (GLfloat a), a)
 FL_REC(glTexCoord2f, TexCoord2f, (GLfloat a, GLfloat b), a, b)
 FL_REC(glTexCoord3f, TexCoord3f, (GLfloat a, GLfloat b, GLfloat c), a, b, c)
@@ -727,6 +729,12 @@ int FGAPIENTRY glutCreateWindow(const char*) {
   }
   fl::record::make_context();
   if (r.stream) r.stream->window(r.width, r.height, r.display_mode);
+  // freeglut 3.4 (fgOpenWindow) points a single-buffered window's drawing and reading at the
+  // front buffer: GL calls of the program's GLUT, as a trace of it holds them.
+  if (!(r.display_mode & GLUT_DOUBLE)) {
+    glDrawBuffer(GL_FRONT);
+    glReadBuffer(GL_FRONT);
+  }
   return 1;
 }
 int FGAPIENTRY glutCreateSubWindow(int, int, int, int, int) {

@@ -191,6 +191,7 @@ constexpr std::array kCalls = {
     fn("glReadBuffer", Fn::ReadBuffer, {P{E, "mode"}}, 0, U),
     fn("glPixelStorei", Fn::PixelStorei, {P{E, "pname"}, P{I, "param"}}, 0, U),
     fn("glPixelStoref", Fn::PixelStoref, {P{E, "pname"}, P{F, "param"}}, 0, U),
+    fn("glClearIndex", Fn::ClearIndex, {P{F, "c"}}, 0, U),
     fn("glTexCoord1f", Fn::TexCoord1f, {P{F, "s"}}, 0, U),
     fn("glTexCoord2f", Fn::TexCoord2f, {P{F, "s"}, P{F, "t"}}, 0, U),
     fn("glTexCoord3f", Fn::TexCoord3f, {P{F, "s"}, P{F, "t"}, P{F, "r"}}, 0, U),

@@ -48,12 +48,19 @@ namespace detail {
 namespace {
 
 constexpr uint32_t kGlutDisplayModesModelled = kGlutDouble | kGlutDepth;
-constexpr EnumName kGlutDisplayModesNotModelled[] = {
-    {0x0001, "GLUT_INDEX"},  {0x0004, "GLUT_ACCUM"},       {0x0008, "GLUT_ALPHA"},  {0x0020, "GLUT_STENCIL"},
-    {0x0080, "GLUT_MULTISAMPLE"}, {0x0100, "GLUT_STEREO"}, {0x0200, "GLUT_LUMINANCE"},
+// Buffers a window may ask for that the scene's window has not: accepted with a note (what they
+// would be used for is not comparable, or not supported).
+constexpr EnumName kGlutDisplayModesAccepted[] = {
+    {0x0004, "GLUT_ACCUM"}, {0x0008, "GLUT_ALPHA"}, {0x0020, "GLUT_STENCIL"}, {0x0080, "GLUT_MULTISAMPLE"},
+    {0x0100, "GLUT_STEREO"},
 };
+constexpr std::string_view kDisplayModesAcceptedWhy =
+    "the window has an RGBA8 colour buffer (alpha included) and a 24-bit depth buffer only: no stencil, "
+    "accumulation, multisample or stereo buffer; frames that would use one are not comparable";
+constexpr EnumName kGlutDisplayModesNotModelled[] = {{0x0001, "GLUT_INDEX"}, {0x0200, "GLUT_LUMINANCE"}};
 constexpr std::string_view kDisplayModesNote =
-    "it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH";
+    "it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH, and accepts GLUT_ALPHA, "
+    "GLUT_STENCIL, GLUT_ACCUM, GLUT_MULTISAMPLE and GLUT_STEREO";
 
 // GLUT calls a pasted program makes that only concern its window and event loop: accepted with a
 // note and ignored (their arguments are skipped, whatever they are: strings, callbacks, &argc).
@@ -559,7 +566,13 @@ class Parser final : public NameResolver {
       if (mode & n.value)
         throw ParseError(sites[0].where, "glutInitDisplayMode: " + std::string(n.name) +
                                              " is not modelled by fixedlight (" + std::string(kDisplayModesNote) + ")");
-    if (const uint32_t unknown = mode & ~kGlutDisplayModesModelled) {
+    uint32_t accepted = 0;
+    for (const EnumName& n : kGlutDisplayModesAccepted)
+      if (mode & n.value) {
+        notes_.add("window format", kDisplayModesAcceptedWhy, n.name, c.where);
+        accepted |= n.value;
+      }
+    if (const uint32_t unknown = mode & ~(kGlutDisplayModesModelled | accepted)) {
       char bits[16];
       std::snprintf(bits, sizeof bits, "0x%X", unknown);
       throw ParseError(sites[0].where, "glutInitDisplayMode: display mode bits " + std::string(bits) +

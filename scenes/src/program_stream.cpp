@@ -851,6 +851,8 @@ void ProgramStream::delete_lists(uint32_t list, int64_t range) {
 
 bool ProgramStream::compiling_list() const { return impl_->compiling.has_value(); }
 
+void ProgramStream::set_header(std::string header) { impl_->options.header = std::move(header); }
+
 void ProgramStream::comment(const std::string& text) {
   std::string t = text;
   for (std::size_t p; (p = t.find("*/")) != std::string::npos;) t.replace(p, 2, "* /");

@@ -67,6 +67,7 @@ const Unmodelled& unmodelled_call(Fn fn) {
     case Fn::Hint: return kHints;
     case Fn::DrawBuffer: case Fn::ReadBuffer: return kBuffers;
     case Fn::PixelStorei: case Fn::PixelStoref: return kPixelStore;
+    case Fn::ClearIndex: return kColorIndex;
     case Fn::BlendFunc: return kBlending;
     case Fn::AlphaFunc: return kAlphaTest;
     case Fn::Fogf: case Fn::Fogi: case Fn::Fogfv: case Fn::Fogiv: return kFog;

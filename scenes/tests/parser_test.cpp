@@ -1266,18 +1266,22 @@ TEST_CASE("GLUT window size and display mode", "[scenes][parser][glut]") {
           "t.scn:1:24: error: window height 16385 is out of range (1 to 16384)");
     CHECK(error_of("glutInitWindowSize(-640, 480);") ==
           "t.scn:1:20: error: window width -640 is out of range (1 to 16384)");
-    const std::string note =
-        " is not modelled by fixedlight (it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH)";
-    for (const char* mode : {"GLUT_INDEX", "GLUT_ACCUM", "GLUT_ALPHA", "GLUT_STENCIL", "GLUT_MULTISAMPLE",
-                             "GLUT_STEREO", "GLUT_LUMINANCE"}) {
+    const std::string modelled =
+        "(it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH, and accepts GLUT_ALPHA, "
+        "GLUT_STENCIL, GLUT_ACCUM, GLUT_MULTISAMPLE and GLUT_STEREO)";
+    for (const char* mode : {"GLUT_INDEX", "GLUT_LUMINANCE"}) {
       INFO(mode);
       CHECK(error_of(std::string("glutInitDisplayMode(GLUT_RGB | ") + mode + ");") ==
-            std::string("t.scn:1:21: error: glutInitDisplayMode: ") + mode + note);
+            std::string("t.scn:1:21: error: glutInitDisplayMode: ") + mode + " is not modelled by fixedlight " + modelled);
     }
     CHECK(error_of("glutInitDisplayMode(0x0400);") ==
-          "t.scn:1:21: error: glutInitDisplayMode: display mode bits 0x400" +
-              std::string(" are not modelled by fixedlight (it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or "
-                          "GLUT_DOUBLE, and GLUT_DEPTH)"));
+          "t.scn:1:21: error: glutInitDisplayMode: display mode bits 0x400 are not modelled by fixedlight " + modelled);
+    // Buffers the window has not: accepted, with one note.
+    const Scene s = parse("glutInitDisplayMode(GLUT_RGBA | GLUT_ALPHA | GLUT_STENCIL | GLUT_DEPTH | GLUT_MULTISAMPLE);");
+    CHECK(s.has_depth_buffer());
+    REQUIRE(s.notes.size() == 1);
+    CHECK(s.notes[0].kind == "window format");
+    CHECK(s.notes[0].names == std::vector<std::string>{"GLUT_ALPHA", "GLUT_STENCIL", "GLUT_MULTISAMPLE"});
   }
 }
 

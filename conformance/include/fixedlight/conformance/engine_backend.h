@@ -92,7 +92,31 @@ class EngineBackend : public Backend {
   void vbo_before(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays, StateBefore* before);
   void vbo_after(const scenes::Call& c, const StateBefore& before, GLError error);
   void vbo_flush() {
+    if (vbo_.needs_flush()) template_reset(true);
     if (vbo_.state_change()) flush_pending();
+  }
+  // Mesa's vbo current-vertex template (vbo_exec_api.c): the colour and the materials attribute
+  // calls wrote since vbo last reset it (vbo_reset_all_attr), and whether a FLUSH_CURRENT is owed
+  // (glColor/glMaterial outside glBegin/glEnd set NeedFlush |= FLUSH_UPDATE_CURRENT). With the
+  // variation kMesaVboTemplateReapplied, copying it to the current state is reproduced.
+  struct VboTemplate {
+    std::optional<Vec4f> color;
+    lighting::MaterialPair material{};
+    lighting::MaterialMask mask = 0;
+    bool update_current = false;
+  };
+  VboTemplate template_;
+  void template_copy();
+  void template_reset(bool copy_first) {
+    if (copy_first) template_copy();
+    template_ = {};
+  }
+  // FLUSH_CURRENT: the template to the current state, kept, and a flush owed.
+  void flush_current() {
+    if (!template_.update_current) return;
+    template_copy();
+    template_.update_current = false;
+    vbo_.set_needs_flush();
   }
   // A call the engine does not model (scenes::is_modelled): no state and no GL error, but what it
   // does to vbo's buffer, so that the primitives around it reach the rasterizer as they reach the

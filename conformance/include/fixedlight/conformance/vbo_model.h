@@ -63,6 +63,12 @@ class VboModel {
   // A state change or a draw call outside glBegin/glEnd (FLUSH_VERTICES, FLUSH_FOR_DRAW); true
   // when it flushes.
   bool state_change();
+  // Whether the next state change flushes (NeedFlush & FLUSH_STORED_VERTICES), and setting it as
+  // a FLUSH_CURRENT does (vbo_exec_FlushVertices_internal leaves NeedFlush = ~FLUSH_UPDATE_CURRENT).
+  bool needs_flush() const { return needs_flush_; }
+  void set_needs_flush() { needs_flush_ = true; }
+  // Whether glBegin now would flush and reset the vertex format (attributes set, no position).
+  bool begin_resets() const { return any_attribute() && size_[kPosition] == 0; }
 
   int components(Attribute a) const { return size_[a]; }
   int active_components(Attribute a) const { return active_[a]; }

@@ -103,6 +103,10 @@ enum Variation : uint32_t {
   // llvmpipe closes every piece of a split indexed line loop with a chord of its own (the draw
   // module leaves the pieces loops; raster::split_draw, raster::Rasterizer).
   kLlvmpipeSplitIndexedLoopChords = 1u << 11,
+  // Mesa's vbo copies its current-vertex template (the colour and materials last set) to the
+  // current state again at the flush after glEnable(GL_COLOR_MATERIAL) or glColorMaterial, so a
+  // glMaterial made before comes back over the tracked colour (conformance::EngineBackend).
+  kMesaVboTemplateReapplied = 1u << 12,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.
@@ -150,6 +154,10 @@ struct BatchTraits {
   // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
   bool gallivm = false;
   bool gallivm_fused = true;
+  // Variation kMesaVboTemplateReapplied: the batch has no per-vertex colour (no colour array, no
+  // colour in vbo's vertex format), so Mesa's program reads the tracked properties from the
+  // material state (ffvertex_prog.c get_material), which its vbo may have left stale.
+  bool color_material_from_state = false;
 };
 
 template <Arithmetic A>

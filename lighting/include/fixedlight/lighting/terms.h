@@ -43,6 +43,8 @@ struct VertexTerms {
   std::array<LightTerms, kMaxLights> light{};
   bool separate_specular = false;
   Vec4d primary{}, secondary{}; // the unclamped sums, exactly the spec mode's LitColor
+  Material material{};          // what the face was lit with (per-vertex and colour-tracked properties in place)
+  bool color_tracked[4] = {false, false, false, false};  // emission, ambient, diffuse, specular follow the colour
 };
 
 // The terms of one vertex and face, from spec-mode derived state (derive<Arithmetic::Spec>).

@@ -196,6 +196,15 @@ class Machine {
   void vertex(T x, T y, T z, T w);
   void normal(T x, T y, T z);
   void color(const Vec4f& rgba);
+  // Known reference defect color-material-enable-keeps-pending-material: Mesa's vbo copies its
+  // current-vertex template to the current state. The colour and the material properties in
+  // `mask` take these values as they are (no colour-material masking), compared bit for bit as
+  // vbo_exec_copy_to_current does; then, if the colour changed, the tracked properties follow it.
+  void vbo_copy_to_current(const std::optional<Vec4f>& color, const lighting::MaterialPair& material,
+                           lighting::MaterialMask mask);
+  // For the same defect: whether vbo's vertex format carries a colour for the glBegin/glEnd
+  // primitive glEnd draws next (array draws carry one when the colour array is enabled).
+  void set_vbo_color_in_format(bool on) { vbo_color_in_format_ = on; }
 
   // ---- client arrays
   GLError vertex_pointer(int size, uint32_t type, int stride, const std::byte* data, std::size_t bytes);
@@ -268,6 +277,9 @@ class Machine {
   ClientArray vertex_array_, normal_array_, color_array_;
 
   bool in_begin_end_ = false;
+  bool vbo_color_in_format_ = true;
+  Vec4f vbo_current_color_{1, 1, 1, 1};  // the colour Mesa's current state holds (vbo_copy_to_current)
+  bool processing_immediate_ = false;  // process() runs for glEnd (else for an array draw)
   uint32_t begin_mode_ = 0;
   std::vector<PendingVertex> pending_;
   std::vector<lighting::MaterialPair> pending_materials_;  // current material per vertex

@@ -98,6 +98,8 @@ class ProgramStream {
   void delete_lists(uint32_t list, int64_t range);
   bool compiling_list() const;
 
+  // The header comment, when it is known only at the end (replaces StreamOptions::header).
+  void set_header(std::string header);
   // A comment line written at this point of the scene.
   void comment(const std::string& text);
 

@@ -73,7 +73,7 @@ enum class Fn : uint16_t {
   Flush, Finish,
   // Accepted but not modelled (unmodelled.h): the reference replays them, the engine ignores them.
   // State that cannot change a compared output:
-  Hint, DrawBuffer, ReadBuffer, PixelStorei, PixelStoref,
+  Hint, DrawBuffer, ReadBuffer, PixelStorei, PixelStoref, ClearIndex,
   TexCoord1f, TexCoord2f, TexCoord3f, TexCoord4f, TexCoord1d, TexCoord2d, TexCoord3d, TexCoord4d,
   TexCoord1fv, TexCoord2fv, TexCoord3fv, TexCoord4fv, TexCoord1dv, TexCoord2dv, TexCoord3dv, TexCoord4dv,
   TexCoordPointer,
