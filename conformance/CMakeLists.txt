@@ -15,9 +15,10 @@ target_link_libraries(fl-reference PRIVATE fl_conformance)
 file(GLOB conformance_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
 if(conformance_tests)
   fl_add_tests(conformance_tests fl_conformance ${conformance_tests})
-  add_dependencies(conformance_tests fl-reference)
+  add_dependencies(conformance_tests fl-reference fl-record fixedlight)
   target_link_libraries(conformance_tests PRIVATE PkgConfig::OSMESA)  # the GL error table test's in-process Mesa
   target_compile_definitions(conformance_tests PRIVATE
+    FL_FIXEDLIGHT_EXE="$<TARGET_FILE:fixedlight>"
     FL_CORPUS_DIR="${CMAKE_SOURCE_DIR}/scenes/corpus"
     FL_TEST_SCENES_DIR="${CMAKE_CURRENT_SOURCE_DIR}/tests/scenes"
     FL_STRESS_DIR="${CMAKE_SOURCE_DIR}/scenes/stress")
@@ -30,10 +31,13 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_S
 target_sources(fl_conformance PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/known_defects_data.cpp)
 target_link_libraries(fl_conformance PRIVATE PNG::PNG OpenEXR::OpenEXR)
 
-# Every corpus scene is a CTest test per driver (label conformance): `ctest -L conformance -j2`.
-file(GLOB fl_corpus_scenes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/corpus/*.scn)
+# Every corpus scene, C program and trace is a CTest test per driver (label conformance):
+# `ctest -L conformance -j2`. A program is compiled and recorded, a trace imported, first.
+file(GLOB fl_corpus_scenes CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scenes/corpus/*.scn
+     ${CMAKE_SOURCE_DIR}/scenes/corpus/*.c ${CMAKE_SOURCE_DIR}/scenes/corpus/*.trace)
 foreach(scene ${fl_corpus_scenes})
-  get_filename_component(scene_name ${scene} NAME_WE)
+  get_filename_component(scene_name ${scene} NAME)
+  string(REGEX REPLACE "\\.scn$" "" scene_name "${scene_name}")
   foreach(driver llvmpipe softpipe)
     add_test(NAME "conformance: ${scene_name} (${driver})"
              COMMAND fixedlight compare ${scene} --driver ${driver})

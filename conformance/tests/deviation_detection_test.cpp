@@ -30,15 +30,17 @@ struct SceneOutcome {
   std::map<uint32_t, fc::SceneComparison> with;  // by deviation bit (verdict and reason kept)
 };
 
-SceneOutcome run_one(const std::filesystem::path& file) {
+SceneOutcome run_one(fc::PreparedInputs& inputs, const std::filesystem::path& source) {
   SceneOutcome o;
-  o.scene = file.filename().string();
+  o.scene = source.filename().string();
+  const std::filesystem::path file = inputs.scene_for(source);  // a program or trace becomes a scene
   const fl::scenes::Scene scene = fl::scenes::load_scene(file);
   fc::ReferenceOptions ro;
   ro.driver = fc::Driver::Llvmpipe;  // pixels are compared against llvmpipe, so it sees the most
   const fc::ReferenceRun ref = fc::run_reference(file, ro);
   fc::CompareOptions co;
   co.driver = ro.driver;
+  if (file != source) co.source = source;
   const fc::SceneComparison base = fc::compare_with_reference(file, scene, ref, co);
   o.baseline = base.verdict;
   o.baseline_reason = base.reason;
@@ -69,6 +71,7 @@ TEST_CASE("every peer deviation is off by default", "[conformance][deviations]")
 TEST_CASE("the corpus catches every peer deviation", "[conformance][deviations]") {
   const auto files = fc::collect_scenes({FL_CORPUS_DIR});
   REQUIRE(files.size() >= 40);
+  fc::PreparedInputs inputs;
   std::vector<SceneOutcome> outcomes(files.size());
   std::atomic<std::size_t> next{0};
   std::mutex failure_mutex;
@@ -76,7 +79,7 @@ TEST_CASE("the corpus catches every peer deviation", "[conformance][deviations]"
   auto worker = [&] {
     for (std::size_t i; (i = next++) < files.size();) {
       try {
-        outcomes[i] = run_one(files[i]);
+        outcomes[i] = run_one(inputs, files[i]);
       } catch (const std::exception& e) {
         std::lock_guard lock(failure_mutex);
         failure = files[i].string() + ": " + e.what();

@@ -36,8 +36,9 @@ void require_same_output(const fc::EngineRun<Arithmetic::Float>& a, const fc::En
 
 TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[conformance][fast]") {
   std::size_t scenes = 0, covered_draws = 0, draws = 0;
+  fc::PreparedInputs inputs;  // the corpus's programs and traces as the scenes they make
   for (const auto& file : fc::collect_scenes({FL_CORPUS_DIR})) {
-    const auto scene = fl::scenes::load_scene(file);
+    const auto scene = fl::scenes::load_scene(inputs.scene_for(file));
     for (bool llvmpipe : {false, true}) {
       INFO(file.filename().string() << (llvmpipe ? " (llvmpipe program)" : " (tgsi program)"));
       fc::EngineOptions generic;
@@ -69,8 +70,9 @@ TEST_CASE("fast kernel: the corpus bit-identical to the generic float path", "[c
 TEST_CASE("streaming long array draws in chunks changes no vertex and no pixel", "[conformance][stream]") {
   // Chunks of one rasterizer batch (4095 or 4096 vertices), the finest split, against whole draws.
   std::size_t chunks = 0;
+  fc::PreparedInputs inputs;  // the corpus's programs and traces as the scenes they make
   for (const auto& file : fc::collect_scenes({FL_CORPUS_DIR})) {
-    const auto scene = fl::scenes::load_scene(file);
+    const auto scene = fl::scenes::load_scene(inputs.scene_for(file));
     INFO(file.filename().string());
     fc::EngineOptions whole;
     whole.llvmpipe_program = true;

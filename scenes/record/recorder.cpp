@@ -320,17 +320,22 @@ bool fire_next_timer() {
   r.redisplay = true;
   std::size_t next_event = 0;
   int idle_without_display = 0;
+  // A click's press and release arrive together, as X delivers them to freeglut before it
+  // redisplays: no redisplay between them.
+  bool hold = false;
   for (;;) {
-    if (r.redisplay) {
+    if (r.redisplay && !hold) {
       call_display();
       r.clock_ms += 16;  // a frame of a 60 Hz display
       idle_without_display = 0;
       continue;
     }
+    hold = false;
     if (next_event < events.size()) {
       const Event& e = events[next_event++];
       run_event(e);
       if (e.redisplay) r.redisplay = true;  // each event is followed by a redisplay
+      else hold = true;
       continue;
     }
     if (r.idle) {
