@@ -218,9 +218,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
 
   std::vector<std::string> problems;
-  if (!c.float_diff.structure_ok) problems.push_back("feedback structure: " + c.float_diff.structure_message);
-  else if (c.float_diff.out_of_tolerance)
+  // Against llvmpipe the float mode with llvmpipe's program arithmetic is the model (its window
+  // coordinates come from the JIT's fused viewport multiply-add): where the plain float mode's
+  // feedback differs in structure only because a degenerate triangle's facing rests on the last
+  // bit of those coordinates, and the llvmpipe flavour matches, the structure is judged by it.
+  c.structure_from_llvmpipe_program = compare_pixels && !c.float_diff.structure_ok && c.llvmpipe_diff.structure_ok &&
+                                      c.llvmpipe_diff.pass();
+  if (c.structure_from_llvmpipe_program) {
+  } else if (!c.float_diff.structure_ok) {
+    problems.push_back("feedback structure: " + c.float_diff.structure_message);
+  } else if (c.float_diff.out_of_tolerance) {
     problems.push_back(fmt::format("{} vertices outside tolerance (float mode)", c.float_diff.out_of_tolerance));
+  }
   if (c.float_sums.out_of_tolerance)
     problems.push_back(fmt::format("{} colour sums outside tolerance (float mode)", c.float_sums.out_of_tolerance));
   if (c.spec_sums.out_of_tolerance)
@@ -246,6 +255,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
+    if (c.structure_from_llvmpipe_program)
+      c.reason += "; the float mode's feedback differs in structure (a degenerate triangle's facing rests on the last "
+                  "bit of its window coordinates, which llvmpipe's JIT computes with a fused multiply-add), the float "
+                  "mode with llvmpipe's program arithmetic matches it exactly";
     // Never a silent pass: say what was not compared.
     if (const std::string nc = not_comparable_summary(c); !nc.empty()) c.reason += "; " + nc;
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {

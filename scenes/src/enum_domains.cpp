@@ -205,6 +205,7 @@ DomainTables tables(Domain d) {
     case Domain::ClearMask:
       return {kClearBits, kClearBitsNotModelled,
               "there is no stencil or accumulation buffer; clear GL_COLOR_BUFFER_BIT and GL_DEPTH_BUFFER_BIT"};
+    // (The stencil and accumulation bits are accepted: they clear buffers the window has not.)
   }
   return {};
 }
@@ -239,10 +240,13 @@ Classification classify(Domain d, int64_t value) {
       return {value >= 0 ? Support::Modelled : Support::Invalid, {}, {}};
     case Domain::ClearMask: {
       const auto bits = static_cast<uint32_t>(value);
-      for (const EnumName& n : kClearBitsNotModelled)
-        if (bits & n.value) return {Support::NotModelled, n.name, t.note};
       // Any other bit is GL_INVALID_VALUE and clears nothing.
-      return {(bits & ~(kColorBufferBit | kDepthBufferBit)) == 0 ? Support::Modelled : Support::Invalid, {}, {}};
+      if (bits & ~(kColorBufferBit | kDepthBufferBit | kStencilBufferBit | kAccumBufferBit))
+        return {Support::Invalid, {}, {}};
+      // The stencil and accumulation bits clear buffers the window has not: nothing to compare.
+      for (const EnumName& n : kClearBitsNotModelled)
+        if (bits & n.value) return {Support::Accepted, n.name, t.note};
+      return {Support::Modelled, {}, {}};
     }
     case Domain::Capability:
       if (value >= 0x8074 && value <= 0x8076)

@@ -57,6 +57,9 @@ constexpr EnumName kGlutDisplayModesAccepted[] = {
 constexpr std::string_view kDisplayModesAcceptedWhy =
     "the window has an RGBA8 colour buffer (alpha included) and a 24-bit depth buffer only: no stencil, "
     "accumulation, multisample or stereo buffer; frames that would use one are not comparable";
+constexpr std::string_view kStencilAccumClearWhy =
+    "the window has no stencil or accumulation buffer: glClear leaves those alone (frames that use the stencil "
+    "test are not comparable)";
 constexpr EnumName kGlutDisplayModesNotModelled[] = {{0x0001, "GLUT_INDEX"}, {0x0200, "GLUT_LUMINANCE"}};
 constexpr std::string_view kDisplayModesNote =
     "it models GLUT_RGB or GLUT_RGBA, GLUT_SINGLE or GLUT_DOUBLE, and GLUT_DEPTH, and accepts GLUT_ALPHA, "
@@ -530,6 +533,10 @@ class Parser final : public NameResolver {
   }
 
   void note_unmodelled(const FnInfo& info, const Call& c) {
+    if (info.fn == Fn::Clear && (c.args[0].integer & (kStencilBufferBit | kAccumBufferBit)) &&
+        classify(Domain::ClearMask, c.args[0].integer).support == Support::Accepted)
+      notes_.add("stencil and accumulation clears", kStencilAccumClearWhy,
+                 (c.args[0].integer & kStencilBufferBit) ? "GL_STENCIL_BUFFER_BIT" : "GL_ACCUM_BUFFER_BIT", c.where);
     if (is_modelled(c)) return;
     if (info.flags & kUnmodelled) {
       const Unmodelled& u = unmodelled_call(info.fn);

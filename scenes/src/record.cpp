@@ -176,7 +176,7 @@ RecordResult record_program(const RecordOptions& options) {
   try {
     (void)parse_scene(result.scene_text, described);
   } catch (const ParseError& e) {
-    result.message = std::string("the recorded scene does not parse (a fixedlight bug): ") + e.what();
+    result.message = std::string("the program draws with what the scene language cannot take: ") + e.what();
     return result;
   }
   result.ok = true;

@@ -283,7 +283,7 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
   } catch (const StreamError& e) {
     result.message = trace.string() + ": " + e.what();
   } catch (const ParseError& e) {
-    result.message = std::string("the imported scene does not parse (a fixedlight bug): ") + e.what();
+    result.message = std::string("the trace draws with what the scene language cannot take: ") + e.what();
   }
   return result;
 }

@@ -38,8 +38,10 @@ constexpr Unmodelled kStipple{"stippling", Effect::Pixels,
 constexpr Unmodelled kSmooth{"antialiasing", Effect::Pixels,
                              "antialiased points, lines and polygons are not modelled: the frames that draw with them "
                              "are not comparable"};
-constexpr Unmodelled kOffset{"polygon offset", Effect::Pixels,
-                             "polygon offset is not modelled: the frames that draw with it enabled are not comparable"};
+// Mesa's draw module offsets window z before its feedback stage, so the vertices change too.
+constexpr Unmodelled kOffset{"polygon offset", Effect::VerticesAndPixels,
+                             "polygon offset is not modelled: the frames that draw with it enabled are not comparable, "
+                             "vertices included (the offset moves their window z)"};
 constexpr Unmodelled kColorMask{"colour mask", Effect::Pixels,
                                 "the colour mask is not modelled: the frames that draw or clear with a channel masked "
                                 "are not comparable"};

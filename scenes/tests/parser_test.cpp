@@ -909,12 +909,11 @@ TEST_CASE("GL features fixedlight neither models nor accepts are parse errors", 
   CHECK(error_of("GLfloat v[] = { 0 };\nglNormalPointer(GL_FLOAT, 2049, v);") ==
         "t.scn:2:27: error: glNormalPointer: stride 2049 is not modelled by fixedlight (Mesa rejects strides above "
         "GL_MAX_VERTEX_ATTRIB_STRIDE (2048), GL 1.x does not)");
-  CHECK(error_of("glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);") ==
-        "t.scn:1:9: error: glClear: GL_STENCIL_BUFFER_BIT is not modelled by fixedlight (there is no stencil or "
-        "accumulation buffer; clear GL_COLOR_BUFFER_BIT and GL_DEPTH_BUFFER_BIT)");
-  CHECK(error_of("glClear(GL_ACCUM_BUFFER_BIT);") ==
-        "t.scn:1:9: error: glClear: GL_ACCUM_BUFFER_BIT is not modelled by fixedlight (there is no stencil or "
-        "accumulation buffer; clear GL_COLOR_BUFFER_BIT and GL_DEPTH_BUFFER_BIT)");
+  // The stencil and accumulation bits clear buffers the window has not: accepted, noted.
+  const Scene stencil = parse("glClear(GL_COLOR_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);\nglClear(GL_ACCUM_BUFFER_BIT);");
+  CHECK(stencil.calls.size() == 2);
+  REQUIRE(stencil.notes.size() == 1);
+  CHECK(stencil.notes[0].names == std::vector<std::string>{"GL_STENCIL_BUFFER_BIT", "GL_ACCUM_BUFFER_BIT"});
   // Everything fixedlight models parses.
   for (const char* cap : {"GL_LIGHTING", "GL_LIGHT0", "GL_LIGHT7", "GL_NORMALIZE", "GL_RESCALE_NORMAL",
                           "GL_COLOR_MATERIAL", "GL_CULL_FACE", "GL_DEPTH_TEST", "GL_DITHER"}) {

@@ -52,6 +52,9 @@ struct SceneComparison {
   VertexDiff float_diff, spec_diff;
   // Against llvmpipe: the float mode with llvmpipe's program arithmetic (the one the pixels use).
   VertexDiff llvmpipe_diff;
+  // The plain float mode's feedback differed from llvmpipe's in structure (a triangle culled or
+  // not on the last bit of its window coordinates) and the llvmpipe flavour matched: judged by it.
+  bool structure_from_llvmpipe_program = false;
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
   std::size_t engine_frames = 0, reference_frames = 0;
