@@ -426,6 +426,43 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     unmodelled(c, arrays);
     return;
   }
+  if (c.fn == Fn::Rectf || c.fn == Fn::Rectd || c.fn == Fn::Recti) {
+    // GL 2.1 2.10: glRect(x1, y1, x2, y2) is exactly glBegin(GL_POLYGON), glVertex2(x1, y1),
+    // (x2, y1), (x2, y2), (x1, y2), glEnd(), and an error inside glBegin/glEnd. Known reference
+    // defect rect-drawn-as-quad: Mesa (vbo_exec_api.c _mesa_Rectf) begins GL_QUADS, so its flat
+    // colour is the fourth vertex's and its two triangles are the quad's; the variation follows it.
+    if (machine_.inside_begin_end()) {
+      record(GLError::InvalidOperation);
+      return;
+    }
+    const bool quads = options_.variations & lighting::kMesaRectAsQuads;
+    const Fn vertex = c.fn == Fn::Rectd ? Fn::Vertex2d : Fn::Vertex2f;  // Mesa's glRectd/i take floats
+    const auto v = [&](int i) {
+      const scenes::Arg& a = c.args[i];
+      return c.fn == Fn::Recti ? static_cast<double>(static_cast<float>(a.integer)) : a.real;
+    };
+    const double corners[4][2] = {{v(0), v(1)}, {v(2), v(1)}, {v(2), v(3)}, {v(0), v(3)}};
+    Call part;
+    part.where = c.where;
+    part.fn = Fn::Begin;
+    part.argc = 1;
+    part.args[0].kind = scenes::Arg::Kind::Integer;
+    part.args[0].integer = quads ? GL_QUADS : GL_POLYGON;
+    call(part, arrays);
+    for (const auto& xy : corners) {
+      part.fn = vertex;
+      part.argc = 2;
+      for (int k = 0; k < 2; ++k) {
+        part.args[k].kind = scenes::Arg::Kind::Real;
+        part.args[k].real = xy[k];
+      }
+      call(part, arrays);
+    }
+    part.fn = Fn::End;
+    part.argc = 0;
+    call(part, arrays);
+    return;
+  }
   auto& m = machine_;
   const auto n = [&](int i) { return c.args[i].integer; };
   const auto u = [&](int i) { return static_cast<uint32_t>(c.args[i].integer); };

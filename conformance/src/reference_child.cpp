@@ -105,6 +105,9 @@ class OsmesaBackend : public Backend {
       case Fn::Vertex3dv: glVertex3dv(pd(0)); break;
       case Fn::Vertex4fv: glVertex4fv(pf(0)); break;
       case Fn::Vertex4dv: glVertex4dv(pd(0)); break;
+      case Fn::Rectf: glRectf(f(0), f(1), f(2), f(3)); break;
+      case Fn::Rectd: glRectd(d(0), d(1), d(2), d(3)); break;
+      case Fn::Recti: glRecti(n(0), n(1), n(2), n(3)); break;
       case Fn::Normal3f: glNormal3f(f(0), f(1), f(2)); break;
       case Fn::Normal3d: glNormal3d(d(0), d(1), d(2)); break;
       case Fn::Normal3fv: glNormal3fv(pf(0)); break;
@@ -307,6 +310,16 @@ class ColorSumBackend : public Backend {
       case Fn::DrawElements:
         array_draw(c, arrays);
         return;
+      case Fn::Rectf: case Fn::Rectd: case Fn::Recti: {
+        // The four corners, in the order _mesa_Rectf sends them.
+        const auto v = [&](int i) {
+          return c.fn == Fn::Recti ? static_cast<GLfloat>(c.args[i].integer) : static_cast<GLfloat>(c.args[i].real);
+        };
+        const GLfloat corners[4][2] = {{v(0), v(1)}, {v(2), v(1)}, {v(2), v(3)}, {v(0), v(3)}};
+        for (const auto& xy : corners) point([&] { glVertex2f(xy[0], xy[1]); });
+        finish_draw();
+        return;
+      }
       default:
         inner_.call(c, arrays);
     }

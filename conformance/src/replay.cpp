@@ -133,7 +133,9 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
         backend.call(make_call(Fn::EnableClientState, {integer(GL_VERTEX_ARRAY)}, c.where), shape_arrays);
       }
     } else {
-      if (c.fn == Fn::Begin || c.fn == Fn::DrawArrays || c.fn == Fn::DrawElements) marker();
+      if (c.fn == Fn::Begin || c.fn == Fn::DrawArrays || c.fn == Fn::DrawElements || c.fn == Fn::Rectf ||
+          c.fn == Fn::Rectd || c.fn == Fn::Recti)
+        marker();
       backend.call(c, scene.arrays);
       if (c.fn == Fn::Begin && !inside_begin && c.args[0].integer >= 0 && c.args[0].integer <= GL_POLYGON)
         inside_begin = true;

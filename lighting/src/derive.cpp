@@ -89,6 +89,7 @@ constexpr VariationName kVariationNames[] = {
     {kLlvmpipeNineVertexTriangles, "llvmpipe-nine-vertex-triangles"},
     {kMesaVboColor3KeepsAlpha, "mesa-vbo-color3-keeps-alpha"},
     {kMesaVboTemplateReapplied, "mesa-vbo-template-reapplied"},
+    {kMesaRectAsQuads, "mesa-rect-as-quads"},
     {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
 };
 }  // namespace

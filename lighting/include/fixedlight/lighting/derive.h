@@ -107,6 +107,8 @@ enum Variation : uint32_t {
   // current state again at the flush after glEnable(GL_COLOR_MATERIAL) or glColorMaterial, so a
   // glMaterial made before comes back over the tracked colour (conformance::EngineBackend).
   kMesaVboTemplateReapplied = 1u << 12,
+  // Mesa draws glRect as glBegin(GL_QUADS) ... glEnd, not GL_POLYGON (conformance::EngineBackend).
+  kMesaRectAsQuads = 1u << 13,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.

@@ -63,6 +63,7 @@ enum class Fn : uint16_t {
   Begin, End,
   Vertex2f, Vertex2d, Vertex3f, Vertex3d, Vertex4f, Vertex4d,
   Vertex2fv, Vertex2dv, Vertex3fv, Vertex3dv, Vertex4fv, Vertex4dv,
+  Rectf, Rectd, Recti,
   Normal3f, Normal3d, Normal3fv, Normal3dv,
   Color3f, Color3d, Color3ub, Color4f, Color4d, Color4ub,
   Color3fv, Color3dv, Color3ubv, Color4fv, Color4dv, Color4ubv,
