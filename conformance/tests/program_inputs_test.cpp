@@ -192,7 +192,7 @@ class TraceWriter {
   }
   // A call: function signature (defined at first use), then the arguments.
   struct Arg {
-    enum Kind { UInt, SInt, Float, Double, Enum, Array, Blob, Null } kind;
+    enum Kind { UInt, SInt, Float, Double, Enum, Array, Blob, Null } kind = Null;
     int64_t i = 0;
     double d = 0;
     std::vector<Arg> items;
@@ -240,11 +240,18 @@ class TraceWriter {
     }
     return out;
   }
-  static Arg u(int64_t v) { return {Arg::UInt, v}; }
-  static Arg e(int64_t v) { return {Arg::Enum, v}; }
-  static Arg f(double v) { return {Arg::Float, 0, v}; }
+  static Arg make(Arg::Kind kind, int64_t i = 0, double d = 0) {
+    Arg a;
+    a.kind = kind;
+    a.i = i;
+    a.d = d;
+    return a;
+  }
+  static Arg u(int64_t v) { return make(Arg::UInt, v); }
+  static Arg e(int64_t v) { return make(Arg::Enum, v); }
+  static Arg f(double v) { return make(Arg::Float, 0, v); }
   static Arg list(std::vector<Arg> v) {
-    Arg a{Arg::Array};
+    Arg a = make(Arg::Array);
     a.items = std::move(v);
     return a;
   }
@@ -339,6 +346,35 @@ TEST_CASE("a trace of a corpus program gives GL the same stream as its recording
     ++pairs;
   }
   CHECK(pairs >= 5);
+}
+
+TEST_CASE("a recorded or imported scene is valid C like every scene", "[conformance][programs][traces]") {
+  // The scene language's promise: a scene is C inside a function body with <GL/gl.h> and
+  // <GL/glut.h>. A recording's declarations (vertices_N, params_N, ...), its float literals and
+  // the calls it keeps (window-system and unmodelled ones too) must compile as they are written,
+  // with the conversions C would warn about made errors.
+  fc::PreparedInputs inputs;
+  const fs::path dir = work_dir("valid_c");
+  std::size_t compiled = 0;
+  for (const auto& e : fs::directory_iterator(FL_CORPUS_DIR)) {
+    const std::string ext = e.path().extension().string();
+    if (ext != ".c" && ext != ".trace") continue;
+    INFO(e.path().filename().string());
+    const fs::path scene = inputs.scene_for(e.path());
+    const fs::path wrapper = dir / (e.path().filename().string() + ".wrapper.c");
+    std::ofstream(wrapper) << "#include <GL/gl.h>\n#include <GL/glut.h>\nvoid recorded_scene(void);\n"
+                           << "void recorded_scene(void)\n{\n#include \"" << scene.string() << "\"\n}\n";
+    const fs::path log = dir / (e.path().filename().string() + ".log");
+    const std::string command = fmt::format(
+        "cc -std=c99 -pedantic-errors -Werror=implicit-function-declaration -Werror=int-conversion "
+        "-Werror=incompatible-pointer-types -Werror=discarded-qualifiers -Werror=overflow -c -o /dev/null '{}' > '{}' 2>&1",
+        wrapper.string(), log.string());
+    const int rc = std::system(command.c_str());
+    INFO("the compiler said:\n" << read(log));
+    CHECK(rc == 0);
+    ++compiled;
+  }
+  CHECK(compiled >= 10);
 }
 
 // ---------------------------------------------------------------- recording a program
