@@ -93,6 +93,11 @@ static void name_comparison(SceneComparison& c, const std::filesystem::path& sce
   c.scene_file = scene_file.string();
 }
 
+std::string shown_location(const SceneComparison& c, const scenes::SourceLocation& where) {
+  if (c.scene_file.empty() || c.scene_file == c.scene) return where.str();
+  return fmt::format("{}, line {} of its scene", c.scene, where.line);
+}
+
 std::string not_comparable_summary(const SceneComparison& c) {
   if (c.not_comparable.empty()) return "";
   std::string out = fmt::format("{} of {} frame{} not comparable (", c.not_comparable.size(), c.frames,
@@ -247,10 +252,38 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     const ErrorMismatch& m = c.error_mismatches.front();
     problems.push_back(fmt::format("{} calls with different GL errors, first {} at {}: engine {}, reference {}",
                                    c.error_mismatches.size(), scenes::fn_name(scene.calls[m.call].fn),
-                                   scene.calls[m.call].where.str(), gl_error_name(m.engine),
+                                   shown_location(c, scene.calls[m.call].where), gl_error_name(m.engine),
                                    gl_error_name(m.reference)));
   }
   c.defect = known_defect_for(c.scene_name, std::string(driver_name(options.driver)));
+  // Whether the engine with these variations on matches the reference in everything compared:
+  // vertices, colour sums, GL errors and (against llvmpipe) pixels.
+  const auto explained_by = [&](uint32_t bits) {
+    EngineOptions with = eo;
+    with.variations |= bits;
+    const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
+    if (!diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback)).pass())
+      return false;
+    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) return false;
+    if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return false;
+    if (!compare_pixels) return true;
+    with.llvmpipe_program = true;
+    with.feedback_pass_vbo = false;
+    const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
+    if (lq.frames.size() != ref.frames.size()) return false;
+    std::vector<PixelDiff> qp = diff_frames(lq.frames, ref.frames);
+    mark_not_comparable(qp, c.not_comparable);
+    return std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
+  };
+  // The first registered defect, in the registry's order, whose variation for this driver
+  // explains the whole difference on its own.
+  const auto recognise = [&](const auto& explains) -> const KnownDefect* {
+    for (const KnownDefect& d : known_defects()) {
+      const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
+      if (v && (options.variations & v->bit) == 0 && explains(v->bit)) return &d;
+    }
+    return nullptr;
+  };
   if (problems.empty()) {
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
@@ -277,23 +310,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
     const KnownDefect::Variation& variation = *c.defect->variation_for(std::string(driver_name(options.driver)));
-    EngineOptions with = eo;
-    with.variations |= variation.bit;
-    const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
-    const VertexDiff qd = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
-    const bool sums_ok = ref.color_sums.empty() || diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass();
-    const bool errors_ok = modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty();
-    bool pixels_ok = true;
-    if (compare_pixels) {
-      with.llvmpipe_program = true;
-      with.feedback_pass_vbo = false;
-      const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
-      pixels_ok = lq.frames.size() == ref.frames.size();
-      std::vector<PixelDiff> qp = diff_frames(lq.frames, ref.frames);
-      mark_not_comparable(qp, c.not_comparable);
-      for (const PixelDiff& p : qp) pixels_ok = pixels_ok && p.pass();
-    }
-    if (qd.pass() && sums_ok && errors_ok && pixels_ok) {
+    if (explained_by(variation.bit)) {
       c.verdict = Verdict::KnownDefect;
       c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
                              problems.front(), variation.name);
@@ -302,6 +319,14 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
                              problems.front(), c.defect->id, variation.name);
     }
+  } else if (const KnownDefect* d = options.recognise_defects ? recognise(explained_by) : nullptr) {
+    // A scene nobody listed (a program, a trace, a user's scene) meeting a registered defect:
+    // named by its behaviour, the way the listed scenes are confirmed.
+    c.defect = d;
+    c.defect_by_behaviour = true;
+    c.verdict = Verdict::KnownDefect;
+    c.reason = fmt::format("{}: {}; recognised by its behaviour: the engine with variation {} matches the reference",
+                           d->id, problems.front(), d->variation_for(std::string(driver_name(options.driver)))->name);
   } else {
     c.verdict = Verdict::Fail;
     c.reason = problems.front();
@@ -407,7 +432,7 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
     os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
     return;
   }
-  for (const scenes::SceneNote& n : c.notes) os << n.str() << "\n";
+  for (const scenes::SceneNote& n : c.notes) os << n.str(shown_location(c, n.first)) << "\n";
   os << fmt::format("GL errors: {} calls raised one in the reference; {} calls differ", c.calls_with_errors,
                     c.error_mismatches.size());
   if (c.unmodelled_calls)
@@ -469,7 +494,10 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                       a.pair.stream_index, e.x, e.y, e.z, e.w, r.x, r.y, r.z, r.w);
     os << "    " << (a.attributed ? a.explanation : a.note) << "\n";
   }
-  if (c.defect) os << fmt::format("known reference defect listed for this scene: {} ({})\n", c.defect->id, c.defect->title);
+  if (c.defect)
+    os << fmt::format("known reference defect {}: {} ({})\n",
+                      c.defect_by_behaviour ? "recognised by its behaviour" : "listed for this scene", c.defect->id,
+                      c.defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
 
@@ -535,14 +563,17 @@ nlohmann::json comparison_json(const SceneComparison& c) {
                                                                 {"reference", p.worst_depth_reference}}}};
     j["pixels"].push_back(f);
   }
-  if (c.defect) j["known_defect"] = c.defect->id;
+  if (c.defect) {
+    j["known_defect"] = c.defect->id;
+    j["known_defect_by"] = c.defect_by_behaviour ? "behaviour" : "scene list";
+  }
   j["not_comparable"] = nlohmann::json::array();
   for (const auto& nc : c.not_comparable)
     j["not_comparable"].push_back({{"frame", nc.frame}, {"uses", nc.uses}, {"vertices", nc.vertices}});
   j["unmodelled_calls"] = c.unmodelled_calls;
   j["notes"] = nlohmann::json::array();
   for (const scenes::SceneNote& n : c.notes)
-    j["notes"].push_back({{"kind", n.kind}, {"names", n.names}, {"count", n.count}, {"first", n.first.str()},
+    j["notes"].push_back({{"kind", n.kind}, {"names", n.names}, {"count", n.count}, {"first", shown_location(c, n.first)},
                           {"why", n.why}});
   j["lighting_keys"] = nlohmann::json::array();
   for (const auto& [key, draws] : c.lighting_keys) j["lighting_keys"].push_back({{"key", key}, {"draws", draws}});

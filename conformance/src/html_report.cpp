@@ -267,10 +267,13 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
       out += fmt::format(" {} vertex-format upgrades inside glBegin/glEnd split the reference's draws (not modelled).",
                          c.unmodelled_vbo_splits);
     out += "</p>\n";
-    if (c.defect) out += "<p>Listed known reference defect: <b>" + h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
+    if (c.defect)
+      out += std::string(c.defect_by_behaviour ? "<p>Known reference defect recognised by its behaviour: <b>"
+                                               : "<p>Listed known reference defect: <b>") +
+             h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
     if (!c.notes.empty()) {
       out += "<ul class=\"notes\">\n";
-      for (const scenes::SceneNote& n : c.notes) out += "<li>" + h(n.str()) + "</li>\n";
+      for (const scenes::SceneNote& n : c.notes) out += "<li>" + h(n.str(shown_location(c, n.first))) + "</li>\n";
       out += "</ul>\n";
     }
     frames_html(out, c, dir);

@@ -44,6 +44,9 @@ SceneOutcome run_one(fc::PreparedInputs& inputs, const std::filesystem::path& so
   const fc::SceneComparison base = fc::compare_with_reference(file, scene, ref, co);
   o.baseline = base.verdict;
   o.baseline_reason = base.reason;
+  // With a deviation on, the difference is the engine's own mistake: no reference defect's
+  // variation is tried on it (a catch is a failing comparison).
+  co.recognise_defects = false;
   for (const fli::PeerDeviationInfo& d : fli::peer_deviations()) {
     co.deviations = d.bit;
     fc::SceneComparison c = fc::compare_with_reference(file, scene, ref, co);

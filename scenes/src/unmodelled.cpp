@@ -200,8 +200,10 @@ bool is_modelled(const Call& c) {
   }
 }
 
-std::string SceneNote::str() const {
-  std::string out = first.str() + ": note: ";
+std::string SceneNote::str() const { return str(first.str()); }
+
+std::string SceneNote::str(const std::string& where) const {
+  std::string out = where + ": note: ";
   for (std::size_t i = 0; i < names.size(); ++i) out += (i ? ", " : "") + names[i];
   out += " (" + std::to_string(count) + (count == 1 ? " call" : " calls") + ")";
   out += ": " + why;

@@ -34,9 +34,18 @@ struct CompareOptions {
   bool keep_images = false;
   // Split the worst vertices' colours into their terms and say which explains the difference.
   bool attribute = true;
+  // A difference in a scene that is not listed for a known defect: try each registered
+  // variation for the driver, and name the defect whose variation makes the engine match.
+  bool recognise_defects = true;
 };
 
 enum class Verdict { Pass, Fail, KnownDefect, Error };
+struct SceneComparison;
+// A place in the scene as the user can find it: "file:line:column" for a scene file; for a scene
+// made from a program or trace (a temporary file, gone after the run) "prog.c, line 12 of its
+// scene" (the scene is kept as scene.scn in a report folder, and `fixedlight record` or
+// `import` writes it).
+std::string shown_location(const SceneComparison& c, const scenes::SourceLocation& where);
 std::string_view verdict_name(Verdict v);
 
 struct SceneComparison {
@@ -73,7 +82,10 @@ struct SceneComparison {
   std::vector<NotComparable> not_comparable;
   std::size_t unmodelled_calls = 0;          // calls the engine ignores (their GL errors are not compared)
   std::vector<scenes::SceneNote> notes;      // the scene's notes: what was accepted and ignored
-  const KnownDefect* defect = nullptr;       // when the scene is listed as showing one
+  const KnownDefect* defect = nullptr;       // when the scene is listed as showing one, or shows one
+  // The defect was recognised by its behaviour (its variation makes the engine match), not
+  // because the scene is listed for it.
+  bool defect_by_behaviour = false;
   std::vector<Attribution> attributions;     // the float mode's worst vertices, split into terms
   // The GL lighting state the scene's draws ran with (with CompareOptions::attribute): each
   // distinct lighting key and how many draws used it, and the full state of the last lit draw.

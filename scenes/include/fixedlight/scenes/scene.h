@@ -128,6 +128,7 @@ struct SceneNote {
   SourceLocation first;            // the first of them
   std::size_t count = 0;           // how many calls
   std::string str() const;         // "file:line:column: note: glHint, glDrawBuffer (3 calls): WHY"
+  std::string str(const std::string& where) const;  // the same with another location text
 };
 
 // Why a frame's pixels cannot be compared: state fixedlight does not model was in use when the
