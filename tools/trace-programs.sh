@@ -37,7 +37,8 @@ xdotool_script() {
 for src in "${programs[@]}"; do
   name=$(basename "$src" .c)
   dir=$(cd "$(dirname "$src")" && pwd)
-  cc -o "$work/$name" "$src" -lglut -lGLU -lGL -lm
+  # shellcheck disable=SC2086  # FIXEDLIGHT_CFLAGS is words, as for fixedlight compare prog.c
+  ${CC:-cc} -o "$work/$name" "$src" ${FIXEDLIGHT_CFLAGS:-} -lglut -lGLU -lGL -lm
   xdotool_script "$dir/$name.events" > "$work/$name.xdo"
   cat > "$work/$name.run" <<EOF
 #!/bin/sh

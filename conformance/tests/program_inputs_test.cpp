@@ -325,10 +325,31 @@ fs::path write_trace(const std::string& name, const std::string& bytes) {
 
 // ---------------------------------------------------------------- the two ways in agree
 
+namespace {
+
+// The corpus, and the folders FIXEDLIGHT_PROGRAM_DIRS names (colon-separated), to put other
+// programs and their traces through the same test.
+std::vector<fs::path> program_folders() {
+  std::vector<fs::path> dirs{FL_CORPUS_DIR};
+  if (const char* extra = std::getenv("FIXEDLIGHT_PROGRAM_DIRS")) {
+    std::stringstream list(extra);
+    for (std::string d; std::getline(list, d, ':');)
+      if (!d.empty()) dirs.emplace_back(d);
+  }
+  return dirs;
+}
+
+}  // namespace
+
 TEST_CASE("a trace of a corpus program gives GL the same stream as its recording", "[conformance][programs][traces]") {
   std::size_t pairs = 0;
   fc::PreparedInputs inputs;
-  for (const auto& e : fs::directory_iterator(FL_CORPUS_DIR)) {
+  std::vector<fs::path> programs;
+  for (const fs::path& dir : program_folders())
+    for (const auto& e : fs::directory_iterator(dir)) programs.push_back(e.path());
+  std::sort(programs.begin(), programs.end());
+  for (const fs::path& program : programs) {
+    const auto e = fs::directory_entry(program);
     if (e.path().extension() != ".c") continue;
     fs::path trace = e.path();
     trace.replace_extension(".trace");
