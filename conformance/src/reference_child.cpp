@@ -391,10 +391,20 @@ class ColorSumBackend : public Backend {
   void save_state() {
     glGetIntegerv(GL_MATRIX_MODE, &matrix_mode_);
     glGetFloatv(GL_PROJECTION_MATRIX, projection_);
-    glPushAttrib(GL_VIEWPORT_BIT | GL_ENABLE_BIT | GL_POINT_BIT | GL_POLYGON_BIT);
+    glPushAttrib(GL_VIEWPORT_BIT | GL_ENABLE_BIT | GL_POINT_BIT | GL_POLYGON_BIT | GL_COLOR_BUFFER_BIT);
     glViewport(0, 0, kSide, kSide);
     glDisable(GL_DEPTH_TEST);
     glPointSize(1.0f);
+    // What the scene enables after the colour sum (GL 2.1 section 3.9 on: texturing, fog,
+    // per-fragment operations) or that could discard the point must not touch the sum this pass
+    // reads back: a fogged, textured, blended, masked or scissored frame still has vertex colours
+    // to compare (the pixels are what is not comparable there).
+    for (GLenum cap : {GL_TEXTURE_1D, GL_TEXTURE_2D, GL_TEXTURE_3D, GL_TEXTURE_CUBE_MAP, GL_FOG, GL_BLEND,
+                       GL_ALPHA_TEST, GL_STENCIL_TEST, GL_SCISSOR_TEST, GL_COLOR_LOGIC_OP, GL_POINT_SMOOTH,
+                       GL_MULTISAMPLE, GL_FRAMEBUFFER_SRGB})
+      glDisable(cap);
+    for (GLenum plane = GL_CLIP_PLANE0; plane <= GL_CLIP_PLANE5; ++plane) glDisable(plane);
+    glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
   }
 
   void finish_draw() {
