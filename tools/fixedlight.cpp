@@ -136,6 +136,14 @@ int run_render(const std::string& source, const std::string& out, const std::str
       return kExitFail;
     }
     const fl::raster::Framebuffer& fb = run.frames[k];
+    if (static_cast<std::size_t>(k) < scene.frames.size() && !scene.frames[k].comparable()) {
+      // Never silently: what the engine left out of this picture.
+      std::string uses;
+      for (const std::string& u : scene.frames[k].uses) uses += (uses.empty() ? "" : ", ") + u;
+      std::cerr << fmt::format("fixedlight render: frame {} uses {}, which the engine does not model: the picture is "
+                               "drawn without it (--backend osmesa draws it)\n",
+                               k, uses);
+    }
     if (!write_image(out_path, fb)) return kExitFail;
     std::cout << fmt::format("{}: frame {} of {} ({}x{}) written by the engine\n", out, k, frames, fb.width, fb.height);
     return kExitOk;
@@ -326,7 +334,10 @@ int run_record(const RecordArgs& a) {
   }
   const int code = write_scene_text(a.out, r.scene_text, "record");
   if (code == kExitOk && !a.out.empty() && a.out != "-")
-    std::cerr << fmt::format("{}: {} frame{} recorded\n", a.out, r.frames, r.frames == 1 ? "" : "s");
+    std::cerr << fmt::format("{}: {} frame{} recorded{}\n", a.out, r.frames, r.frames == 1 ? "" : "s",
+                             r.animated && a.frames.empty() && a.events.empty()
+                                 ? " (the program animates with an idle function or timers: --frames N records more)"
+                                 : "");
   return code;
 }
 

@@ -42,6 +42,7 @@
 #include "record_stubs.h"
 
 // freeglut_ext.h's values, which freeglut_std.h does not define.
+constexpr int kUntilEventsEnd = 1 << 30;     // frames_wanted when the events file decides
 constexpr int kGlutCoreProfile = 0x0001;    // GLUT_CORE_PROFILE
 constexpr GLenum kGlutInitState = 0x007C;   // GLUT_INIT_STATE
 constexpr GLenum kGlutVersion = 0x01FC;     // GLUT_VERSION
@@ -66,6 +67,7 @@ struct Recorder {
   bool active = false;        // FL_RECORD_OUTPUT is set: this process records
   std::string output, status_path, events_path, header;
   int frames_wanted = 1;      // stop once this many frames have ended (displays, at the latest)
+  bool until_events_end = false;  // or once the last event (and its redisplay, or its wait) is done
   int first_frame = 0;
   FILE* status = nullptr;
   std::unique_ptr<scenes::ProgramStream> stream;
@@ -283,17 +285,25 @@ void run_event(Event e) {
           r.menus[r.current_menu - 1])
         r.menus[r.current_menu - 1](e.code);
       break;
-    case Event::Kind::Wait: r.clock_ms += static_cast<uint64_t>(e.code); break;
+    case Event::Kind::Wait: break;  // the main loop runs the program through it
   }
   r.modifiers = 0;
 }
 
-bool fire_next_timer() {
+// The timer that fires next (the earliest due, the first registered among equals), or none.
+std::vector<Timer>::iterator next_timer() {
   Recorder& r = rec();
-  if (r.timers.empty()) return false;
-  auto it = std::min_element(r.timers.begin(), r.timers.end(), [](const Timer& a, const Timer& b) {
+  return std::min_element(r.timers.begin(), r.timers.end(), [](const Timer& a, const Timer& b) {
     return a.due_ms != b.due_ms ? a.due_ms < b.due_ms : a.order < b.order;
   });
+}
+
+// Fires the next timer if it is due by `limit` (the clock moves on to its time).
+bool fire_next_timer(uint64_t limit = UINT64_MAX) {
+  Recorder& r = rec();
+  if (r.timers.empty()) return false;
+  const auto it = next_timer();
+  if (it->due_ms > limit) return false;
   const Timer t = *it;
   r.timers.erase(it);
   r.clock_ms = std::max(r.clock_ms, t.due_ms);
@@ -320,6 +330,20 @@ bool fire_next_timer() {
   r.redisplay = true;
   std::size_t next_event = 0;
   int idle_without_display = 0;
+  // A `wait MS` event: until the clock reaches wait_until the program runs as it would with no
+  // input: timers fire when due, the idle function runs, and the frames they ask for are drawn.
+  bool waiting = false;
+  uint64_t wait_until = 0;
+  const auto run_idle = [&] {
+    r.idle();
+    if (!r.redisplay) {
+      r.clock_ms += 1;
+      if (++idle_without_display > 100000) {
+        status_line("note\tthe idle function ran 100000 times without asking for a redisplay");
+        finish_and_exit(0);
+      }
+    }
+  };
   // A click's press and release arrive together, as X delivers them to freeglut before it
   // redisplays: no redisplay between them.
   bool hold = false;
@@ -331,22 +355,33 @@ bool fire_next_timer() {
       continue;
     }
     hold = false;
+    if (waiting) {
+      if (fire_next_timer(r.clock_ms)) continue;
+      if (r.clock_ms >= wait_until) {
+        waiting = false;
+      } else if (r.idle) {
+        run_idle();
+      } else {
+        // Nothing runs before the next timer or the end of the wait: the clock jumps there.
+        r.clock_ms = r.timers.empty() ? wait_until : std::min(wait_until, std::max(r.clock_ms, next_timer()->due_ms));
+      }
+      continue;
+    }
+    if (r.until_events_end && next_event == events.size()) finish_and_exit(0);
     if (next_event < events.size()) {
       const Event& e = events[next_event++];
+      if (e.kind == Event::Kind::Wait) {
+        waiting = true;
+        wait_until = r.clock_ms + static_cast<uint64_t>(e.code);
+        continue;
+      }
       run_event(e);
       if (e.redisplay) r.redisplay = true;  // each event is followed by a redisplay
       else hold = true;
       continue;
     }
     if (r.idle) {
-      r.idle();
-      if (!r.redisplay) {
-        r.clock_ms += 1;
-        if (++idle_without_display > 100000) {
-          status_line("note\tthe idle function ran 100000 times without asking for a redisplay");
-          finish_and_exit(0);
-        }
-      }
+      run_idle();
       continue;
     }
     if (fire_next_timer()) continue;
@@ -361,7 +396,12 @@ void finish_and_exit(int code) {
   if (r.finished) _exit(code);
   r.finished = true;
   for (const auto& [name, n] : r.unsupported) status_line("count\t" + name + "\t" + std::to_string(n));
-  if (r.stream) {
+  if (r.idle || !r.timers.empty()) status_line("animated");
+  if (r.stream && r.windows == 0) {
+    status_line("error\tthe program ended without creating a GLUT window (glutCreateWindow): it drew nothing");
+  } else if (r.stream && r.displays == 0) {
+    status_line("error\tthe program ended before glutMainLoop called its display function: it drew nothing");
+  } else if (r.stream) {
     std::string text;
     try {
       text = r.stream->finish();
@@ -416,7 +456,11 @@ __attribute__((constructor)) void load() {
   if (const char* s = std::getenv("FL_RECORD_STATUS")) r.status_path = s;
   if (const char* e = std::getenv("FL_RECORD_EVENTS")) r.events_path = e;
   if (const char* h = std::getenv("FL_RECORD_HEADER")) r.header = h;
-  if (const char* f = std::getenv("FL_RECORD_FRAMES")) r.frames_wanted = std::max(1, std::atoi(f));
+  if (const char* f = std::getenv("FL_RECORD_FRAMES")) {
+    // 0: every frame until the events file has been played through.
+    r.frames_wanted = std::atoi(f) > 0 ? std::atoi(f) : kUntilEventsEnd;
+    r.until_events_end = std::atoi(f) <= 0;
+  }
   if (const char* f = std::getenv("FL_RECORD_FIRST_FRAME")) r.first_frame = std::max(0, std::atoi(f));
 }
 

@@ -170,6 +170,7 @@ EventScript parse_events(std::string_view text, const std::string& path) {
       e.kind = Event::Kind::Wait;
       e.code = int_arg(1, "milliseconds");
       if (e.code < 0) fail(arg(1), "the wait must not be negative");
+      e.redisplay = false;  // the program runs through the wait on its own: its frames, no extra one
       used = 2;
     } else {
       fail(verb, "unknown event '" + std::string(verb.text) +

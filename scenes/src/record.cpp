@@ -71,9 +71,9 @@ RecordResult record_program(const RecordOptions& options) {
       return result;
     }
   }
-  int redisplays = 0;
-  for (const Event& e : script.events) redisplays += e.redisplay;
-  const int frames = options.frames.value_or(script.frames.value_or(1 + redisplays));
+  // Frames: --frames, else the events file's `frames N`, else every frame until the events have
+  // been played through (0 tells the layer so), else (no events file) the first frame.
+  const int frames = options.frames.value_or(script.frames.value_or(options.events.empty() ? 1 : 0));
 
   const std::filesystem::path layer = recording_layer();
   if (!std::filesystem::exists(layer)) {
@@ -88,8 +88,9 @@ RecordResult record_program(const RecordOptions& options) {
   const std::filesystem::path scene = dir.path / "scene.scn", status = dir.path / "status";
   const std::string described = options.described_as.empty() ? join(options.command, " ") : options.described_as;
   std::string header = "Recorded by fixedlight record from " + described + ": frames " +
-                       std::to_string(options.first_frame) + " to " +
-                       std::to_string(options.first_frame + frames - 1) + " of its run";
+                       std::to_string(options.first_frame) +
+                       (frames > 0 ? " to " + std::to_string(options.first_frame + frames - 1) + " of its run"
+                                   : " on, until its events were played through");
   if (!options.events.empty()) header += ", events from " + options.events.filename().string();
   header +=
       ".\nWhat GL saw: the program's own GL calls with the values it passed (GLU's as the GL calls GLU makes,\n"
@@ -106,7 +107,7 @@ RecordResult record_program(const RecordOptions& options) {
   co.set_environment = {"LD_PRELOAD=" + preload,
                         "FL_RECORD_OUTPUT=" + scene.string(),
                         "FL_RECORD_STATUS=" + status.string(),
-                        "FL_RECORD_FRAMES=" + std::to_string(options.first_frame + frames),
+                        "FL_RECORD_FRAMES=" + std::to_string(frames > 0 ? options.first_frame + frames : 0),
                         "FL_RECORD_FIRST_FRAME=" + std::to_string(options.first_frame),
                         "FL_RECORD_HEADER=" + header,
                         "GALLIUM_DRIVER=llvmpipe"};
@@ -132,6 +133,7 @@ RecordResult record_program(const RecordOptions& options) {
     if (kind == "started") started = true;
     else if (kind == "done") done = true, result.frames = std::atoi(rest.c_str());
     else if (kind == "error") error = rest;
+    else if (kind == "animated") result.animated = true;
     else if (kind == "unsupported") unsupported_order.push_back(rest);
     else if (kind == "count") {
       const std::size_t t = rest.rfind('\t');
@@ -164,8 +166,10 @@ RecordResult record_program(const RecordOptions& options) {
     return result;
   }
   if (!started) {
-    result.message = "the program ended (" + ended +
-                     ") without starting GLUT: is it a GLUT program, dynamically linked against libglut?";
+    result.message = run.exit_code != 0
+                         ? "the program ended (" + ended + ") before it started GLUT"
+                         : "the program ended (" + ended +
+                               ") without starting GLUT: is it a GLUT program, dynamically linked against libglut?";
     return result;
   }
   if (!done) {

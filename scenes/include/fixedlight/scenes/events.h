@@ -12,7 +12,8 @@
 //   motion X Y       motion callback (a button held)
 //   passive X Y      passive-motion callback
 //   menu VALUE       the current menu's callback with VALUE
-//   wait MS          advance the virtual clock (timers due by then fire before the next frame)
+//   wait MS          MS ms of virtual time with no input: timers fire when due, the idle function
+//                    runs, and the frames they ask for are drawn (no redisplay of its own)
 //   shift/ctrl/alt   prefixes an event with glutGetModifiers' bits: "shift key a"
 //   frames N         how many frames to record when --frames is not given
 #pragma once

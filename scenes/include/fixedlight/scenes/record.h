@@ -24,6 +24,7 @@ struct RecordResult {
   std::string message;       // why not, for !ok: the program's error, the unsupported calls with counts, ...
   std::string scene_text;    // the scene file
   int frames = 0;            // frames recorded
+  bool animated = false;     // the program has an idle function or timers: more frames await
   std::string program_output;  // what the program printed (its last 64 KiB)
 };
 
