@@ -27,7 +27,11 @@ std::string_view verdict_name(Verdict v) {
 }
 
 std::string report_folder_name(const SceneComparison& c) {
-  return fmt::format("{}.{}", std::filesystem::path(c.scene_name).stem().string(), driver_name(c.driver));
+  if (!c.report_name.empty()) return fmt::format("{}.{}", c.report_name, driver_name(c.driver));
+  // prog.c and prog.trace keep their extensions, so that they do not share a folder.
+  const std::filesystem::path name(c.scene_name);
+  return fmt::format("{}.{}", name.extension() == ".scn" ? name.stem().string() : name.string(),
+                     driver_name(c.driver));
 }
 
 ComparisonFigures figures(const SceneComparison& c) {
@@ -425,7 +429,8 @@ nlohmann::json stats_json(const VertexDiff& d) {
 }  // namespace
 
 void print_comparison(std::ostream& os, const SceneComparison& c) {
-  os << fmt::format("scene: {} ({}x{}, {} calls, {} frames)\n", c.scene, c.width, c.height, c.calls, c.frames);
+  os << fmt::format("scene: {} ({}x{}, {} call{}, {} frame{})\n", c.scene, c.width, c.height, c.calls,
+                    c.calls == 1 ? "" : "s", c.frames, c.frames == 1 ? "" : "s");
   if (!c.renderer.empty())
     os << fmt::format("reference: {} | {} (driver {})\n", c.renderer, c.version, driver_name(c.driver));
   if (c.verdict == Verdict::Error && c.reference_status != ReferenceRun::Status::Ok && c.renderer.empty()) {

@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <atomic>
+#include <cctype>
+#include <map>
+#include <set>
 #include <mutex>
 #include <thread>
 #include <ostream>
@@ -44,15 +47,36 @@ std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path
   return out;
 }
 
+ReportNames report_names(const std::vector<std::filesystem::path>& scenes) {
+  std::map<std::string, int> same_name;
+  for (const auto& scene : scenes) ++same_name[scene.filename().string()];
+  ReportNames out;
+  std::set<std::string> taken;
+  for (const auto& scene : scenes) {
+    const std::string shown =
+        same_name[scene.filename().string()] > 1 ? scene.generic_string() : scene.filename().string();
+    std::string base = shown.ends_with(".scn") ? shown.substr(0, shown.size() - 4) : shown;
+    for (char& ch : base)
+      if (!std::isalnum(static_cast<unsigned char>(ch)) && ch != '.' && ch != '-' && ch != '_') ch = '_';
+    std::string folder = base;
+    for (int n = 2; !taken.insert(folder).second; ++n) folder = base + "-" + std::to_string(n);
+    out.shown.push_back(shown);
+    out.folders.push_back(folder);
+  }
+  return out;
+}
+
 RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const RunnerOptions& options,
                       const std::function<void(const SceneComparison&, std::size_t, std::size_t)>& progress) {
   struct Job {
     Driver driver;
     const std::filesystem::path* scene;
+    std::size_t index;  // in `scenes`
   };
   std::vector<Job> jobs;
   for (Driver d : options.drivers)
-    for (const auto& scene : scenes) jobs.push_back({d, &scene});
+    for (std::size_t k = 0; k < scenes.size(); ++k) jobs.push_back({d, &scenes[k], k});
+  const ReportNames names = report_names(scenes);
   RunSummary s;
   s.results.resize(jobs.size());
   PreparedInputs inputs(options.inputs);
@@ -77,6 +101,8 @@ RunSummary run_scenes(const std::vector<std::filesystem::path>& scenes, const Ru
         c.verdict = Verdict::Error;
         c.reason = e.what();
       }
+      c.scene_name = names.shown[jobs[i].index];
+      c.report_name = names.folders[jobs[i].index];
       // Every comparison's pictures, written now so that the frames of a whole run are never
       // held at once.
       std::string report_error;
@@ -170,7 +196,9 @@ std::string junit_xml(const RunSummary& s) {
   std::vector<Case> cases;
   for (const SceneComparison& c : s.results) {
     const std::string classname = fmt::format("conformance.{}", driver_name(c.driver));
-    const std::string stem = std::filesystem::path(c.scene_name).stem().string();
+    // A scene by its stem (x for x.scn), a program or trace by its whole name (x.c, x.trace).
+    const std::string stem =
+        c.scene_name.ends_with(".scn") ? c.scene_name.substr(0, c.scene_name.size() - 4) : c.scene_name;
     bool pixels_failed = false;
     for (const PixelDiff& p : c.pixels) pixels_failed = pixels_failed || !p.pass();
     Case v{classname, stem + " vertices", "", "", "", "", c.reference_seconds + c.engine_seconds};

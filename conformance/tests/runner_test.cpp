@@ -124,3 +124,14 @@ TEST_CASE("the HTML report: self-contained, escaped, failures apart from known d
   CHECK(html.find("src=\"/") == std::string::npos);
   CHECK(html.find("<link") == std::string::npos);
 }
+
+TEST_CASE("report names: files of one name apart, programs and traces apart", "[conformance][runner][report]") {
+  const fc::ReportNames n = fc::report_names({"a/x.scn", "b/x.scn", "torus.c", "torus.trace", "y.scn", "dir/y_scn",
+                                              "we ird.scn"});
+  CHECK(n.shown == std::vector<std::string>{"a/x.scn", "b/x.scn", "torus.c", "torus.trace", "y.scn", "y_scn",
+                                            "we ird.scn"});
+  CHECK(n.folders == std::vector<std::string>{"a_x", "b_x", "torus.c", "torus.trace", "y", "y_scn", "we_ird"});
+  // Folder names still equal after the character rule get a number.
+  const fc::ReportNames k = fc::report_names({"a b.scn", "a_b.scn"});
+  CHECK(k.folders == std::vector<std::string>{"a_b", "a_b-2"});
+}

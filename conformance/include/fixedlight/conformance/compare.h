@@ -52,6 +52,9 @@ struct SceneComparison {
   std::string scene;                // the path as given (the program or trace a scene was made from)
   std::string scene_name;           // file name
   std::string scene_file;           // the scene file replayed (made from `scene` for a program or trace)
+  // The comparison's name in a run's report folder, unique within the run (set by the runner);
+  // empty: the file name without ".scn".
+  std::string report_name;
   int width = 0, height = 0;
   std::size_t calls = 0, frames = 0;
   Driver driver = Driver::Llvmpipe;

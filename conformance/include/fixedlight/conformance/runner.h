@@ -27,6 +27,15 @@ struct RunnerOptions {
 // on a path that does not exist.
 std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>& paths);
 
+// What a run calls each of its files in its reports: the file name, or the path as given where
+// two files share one (a/x.scn and b/x.scn); and a report folder name unique in the run
+// (x.scn -> x, x.c and x.trace kept apart, other characters than letters, digits, '.', '-' and
+// '_' replaced by '_', "-2", "-3", ... where still equal).
+struct ReportNames {
+  std::vector<std::string> shown, folders;
+};
+ReportNames report_names(const std::vector<std::filesystem::path>& scenes);
+
 // `--shard K/N`: the scenes at positions K-1, K-1+N, K-1+2N, ... of the list: a deterministic
 // split for CI matrices (every scene in exactly one of the N shards).
 std::vector<std::filesystem::path> shard(const std::vector<std::filesystem::path>& scenes, int k, int n);
