@@ -255,6 +255,13 @@ constexpr std::array kCalls = {
        {P{E, "target"}, P{I, "level"}, P{I, "internalFormat"}, P{Sz, "width"}, P{Sz, "height"}, P{I, "border"},
         P{E, "format"}, P{E, "type"}, P{Pv, "pixels"}}, 0, U),
     // GLUT
+    fn("gluPerspective", Fn::gluPerspective, {P{Dbl, "fovy"}, P{Dbl, "aspect"}, P{Dbl, "zNear"}, P{Dbl, "zFar"}}, 0,
+       kGlu),
+    fn("gluLookAt", Fn::gluLookAt,
+       {P{Dbl, "eyeX"}, P{Dbl, "eyeY"}, P{Dbl, "eyeZ"}, P{Dbl, "centerX"}, P{Dbl, "centerY"}, P{Dbl, "centerZ"},
+        P{Dbl, "upX"}, P{Dbl, "upY"}, P{Dbl, "upZ"}},
+       0, kGlu),
+    fn("gluOrtho2D", Fn::gluOrtho2D, {P{Dbl, "left"}, P{Dbl, "right"}, P{Dbl, "bottom"}, P{Dbl, "top"}}, 0, kGlu),
     fn("glutInitWindowSize", Fn::glutInitWindowSize, {P{Param::CInt, "width"}, P{Param::CInt, "height"}}, 0,
        kGlutInit),
     fn("glutInitDisplayMode", Fn::glutInitDisplayMode, {P{Param::CUInt, "displayMode"}}, 0, kGlutInit),

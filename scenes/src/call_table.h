@@ -39,6 +39,7 @@ enum CallFlags : uint8_t {
   kGlutInit = 4,    // glutInitWindowSize, glutInitDisplayMode: configure the Scene, not recorded
   kGlutShape = 8,   // glutSolidSphere, ...: binds GLUT's own vertex and normal arrays
   kUnmodelled = 16, // accepted, not modelled: the engine ignores it (unmodelled.h says what it can change)
+  kGlu = 32,        // a GLU call: the parser records the GL calls GLU makes instead (glu_matrices.h)
 };
 
 struct FnInfo {

@@ -29,15 +29,18 @@
 //   macro-name     = a numeric macro of <GL/gl.h> or <GL/glut.h>: GL_*, GLU_*, GLUT_* ;
 #include "fixedlight/scenes/parser.h"
 
+#include <array>
 #include <cstring>
 #include <fstream>
 #include <optional>
+#include <type_traits>
 #include <unordered_map>
 
 #include "call_checks.h"
 #include "call_table.h"
 #include "const_expr.h"
 #include "gl_names.h"
+#include "glu_matrices.h"
 #include "lexer.h"
 #include "parse_limits.h"
 #include "unmodelled.h"
@@ -499,6 +502,10 @@ class Parser final : public NameResolver {
       glut_init(info, c, sites);
       return;
     }
+    if (info.flags & kGlu) {
+      glu_call(c);
+      return;
+    }
     if (!first_gl_call_) {
       first_gl_call_ = c.where;
       first_gl_call_name_ = info.name;
@@ -523,6 +530,58 @@ class Parser final : public NameResolver {
       }
       drawn_since_frame_end_ = false;
     }
+  }
+
+  // GLU's viewing calls, as the GL calls GLU 9.0.2 makes (glu_matrices.h): each recorded at the
+  // GLU call's place, so that errors and notes point at it.
+  void glu_call(const Call& glu) {
+    const auto r = [&](int i) { return glu.args[i].real; };
+    switch (glu.fn) {
+      case Fn::gluPerspective:
+        if (const auto m = glu_perspective_matrix(r(0), r(1), r(2), r(3))) emit_matrix(glu, Fn::MultMatrixd, *m);
+        return;
+      case Fn::gluLookAt: {
+        emit_matrix(glu, Fn::MultMatrixf, glu_look_at_matrix(r(0), r(1), r(2), r(3), r(4), r(5), r(6), r(7), r(8)));
+        emit(glu, Fn::Translated, {-r(0), -r(1), -r(2)});
+        return;
+      }
+      case Fn::gluOrtho2D: emit(glu, Fn::Ortho, {r(0), r(1), r(2), r(3), -1.0, 1.0}); return;
+      default: return;
+    }
+  }
+  void emit(const Call& at, Fn fn, std::initializer_list<double> reals) {
+    Call c;
+    c.fn = fn;
+    c.where = at.where;
+    for (double v : reals) {
+      c.args[c.argc].kind = Arg::Kind::Real;
+      c.args[c.argc++].real = v;
+    }
+    emit_call(c);
+  }
+  template <class T>
+  void emit_matrix(const Call& at, Fn fn, const std::array<T, 16>& m) {
+    ArrayDecl d;
+    d.name = std::string(fn_name(at.fn)) + "'s matrix";
+    d.type = std::is_same_v<T, float> ? ElementType::Float : ElementType::Double;
+    d.count = 16;
+    d.storage.resize(sizeof m);
+    std::memcpy(d.storage.data(), m.data(), sizeof m);
+    d.where = at.where;
+    total_array_bytes_ += d.storage.size();
+    Call c;
+    c.fn = fn;
+    c.where = at.where;
+    c.argc = 1;
+    c.args[0].kind = Arg::Kind::Array;
+    c.args[0].array = static_cast<uint32_t>(scene_.arrays.size());
+    scene_.arrays.push_back(std::move(d));
+    emit_call(c);
+  }
+  void emit_call(Call& c) {
+    ArgSite sites[kMaxArgs];
+    for (ArgSite& s : sites) s.where = c.where;
+    record(call_info(c.fn), c, std::span<const ArgSite>(sites, c.argc));
   }
 
   // Frames end at glutSwapBuffers; at glFlush and glFinish only in a single-buffered window (in a
@@ -774,6 +833,13 @@ CValue Parser::value_of(const Token& name, Lexer& lex) {
   if (!close_array.empty() &&
       (close.empty() || edit_distance(name.text, close_array) < edit_distance(name.text, close)))
     close = close_array;
+  const bool gl_spelling = n.starts_with("GL_") || n.starts_with("GLU_") || n.starts_with("GLUT_");
+  if (!gl_spelling && close.empty())
+    // Most likely a variable of the program the scene was pasted from.
+    lex.fail(name, "unknown name " + n + (close.empty() ? "" : " (did you mean " + close + "?)") +
+                       ": a scene file knows the GL, GLU and GLUT constants and its own arrays, not a program's "
+                       "variables: give the program as a .c file (fixedlight compare prog.c) or record it "
+                       "(fixedlight record -- ./prog)");
   lex.fail(name, "unknown name " + n + (close.empty() ? "" : " (did you mean " + close + "?)"));
 }
 

@@ -444,7 +444,7 @@ TEST_CASE("unknown and unsupported functions", "[scenes][parser][names][errors]"
   CHECK(error_of("glVertex3i(1, 2, 3);") ==
         "t.scn:1:1: error: glVertex3i is not supported by fixedlight (did you mean glVertex3d?)");
   CHECK(error_of("glBitmap(0);") == "t.scn:1:1: error: glBitmap is not supported by fixedlight");
-  CHECK(error_of("gluPerspective(45, 1, 1, 10);") == "t.scn:1:1: error: gluPerspective is not supported by fixedlight");
+  CHECK(error_of("gluPickMatrix(1, 1, 2, 2, 0);") == "t.scn:1:1: error: gluPickMatrix is not supported by fixedlight");
   CHECK(error_of("glutReshapeWindow(10, 10);") ==
         "t.scn:1:1: error: glutReshapeWindow is not supported by fixedlight");
 }
@@ -460,7 +460,11 @@ TEST_CASE("unknown names suggest the closest GL name", "[scenes][parser][names][
   CHECK(error_of("glutInitDisplayMode(GLUT_DEPT);") ==
         "t.scn:1:21: error: unknown name GLUT_DEPT (did you mean GLUT_DEPTH?)");
   CHECK(error_of("glEnable(GL_XYZZY_PLUGH);") == "t.scn:1:10: error: unknown name GL_XYZZY_PLUGH");
-  CHECK(error_of("glEnable(M_PI);") == "t.scn:1:10: error: unknown name M_PI");
+  // A name that is nothing GL spells, with nothing close: most likely the pasted program's own.
+  CHECK(error_of("glEnable(M_PI);") ==
+        "t.scn:1:10: error: unknown name M_PI: a scene file knows the GL, GLU and GLUT constants and its own arrays, "
+        "not a program's variables: give the program as a .c file (fixedlight compare prog.c) or record it "
+        "(fixedlight record -- ./prog)");
   CHECK(error_of("GLfloat shininess[] = {5};\nglMaterialf(GL_FRONT, GL_SHININESS, shinines[0]);") ==
         "t.scn:2:37: error: unknown name shinines (did you mean shininess?)");
   CHECK(error_of("glEnable(glFlush);") == "t.scn:1:10: error: glFlush is a function, not a value");
@@ -1338,4 +1342,59 @@ TEST_CASE("the remaining syntax errors of casts, subscripts and offsets", "[scen
         "t.scn:2:17: error: pointer offset is out of range");
   CHECK(error_of("GLfloat a[] = { 0, 0 };\nglVertex2fv(&a[1] + 1);") ==
         "t.scn:2:19: error: expected ',' or ')' after argument 1 of glVertex2fv, got '+'");
+}
+
+// ---------------------------------------------------------------- GLU's viewing calls
+
+TEST_CASE("GLU's viewing calls become the GL calls GLU makes", "[scenes][parser][glu]") {
+  SECTION("gluPerspective: one glMultMatrixd of GLU's double matrix") {
+    const Scene s = parse("gluPerspective(90.0, 2.0, 1.0, 3.0);");
+    REQUIRE(s.calls.size() == 1);
+    CHECK(s.calls[0].fn == Fn::MultMatrixd);
+    CHECK(s.calls[0].where.line == 1);
+    const auto m = s.arrays[s.calls[0].args[0].array].as<double>();
+    REQUIRE(m.size() == 16);
+    // cot(45 degrees) = cos/sin of the double nearest pi/4: 1 to the last bit or one below.
+    const double cot = std::cos(90.0 / 2 * 3.14159265358979323846 / 180) / std::sin(90.0 / 2 * 3.14159265358979323846 / 180);
+    CHECK(m[0] == cot / 2.0);
+    CHECK(m[5] == cot);
+    CHECK(m[10] == -(3.0 + 1.0) / 2.0);
+    CHECK(m[11] == -1.0);
+    CHECK(m[14] == -2 * 1.0 * 3.0 / 2.0);
+    CHECK(m[15] == 0.0);
+    CHECK(m[1] == 0.0);
+  }
+  SECTION("gluPerspective where GLU returns without a call") {
+    CHECK(parse("gluPerspective(45.0, 1.0, 2.0, 2.0);").calls.empty());  // zFar == zNear
+    CHECK(parse("gluPerspective(0.0, 1.0, 1.0, 10.0);").calls.empty());  // sin(0) == 0
+    CHECK(parse("gluPerspective(45.0, 0.0, 1.0, 10.0);").calls.empty());  // aspect 0
+  }
+  SECTION("gluLookAt: glMultMatrixf of the float basis, then glTranslated by minus the eye") {
+    const Scene s = parse("gluLookAt(0.0, 0.0, 5.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0);");
+    REQUIRE(s.calls.size() == 2);
+    CHECK(s.calls[0].fn == Fn::MultMatrixf);
+    const auto m = s.arrays[s.calls[0].args[0].array].as<float>();
+    const float want[16] = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1};  // looking down -z: the identity
+    for (int k = 0; k < 16; ++k) CHECK(m[k] == want[k]);
+    CHECK(s.calls[1].fn == Fn::Translated);
+    CHECK(s.calls[1].args[0].real == -0.0);
+    CHECK(s.calls[1].args[2].real == -5.0);
+  }
+  SECTION("gluOrtho2D: glOrtho with near -1 and far 1") {
+    const Scene s = parse("gluOrtho2D(0.0, 640.0, 0.0, 480.0);");
+    REQUIRE(s.calls.size() == 1);
+    CHECK(s.calls[0].fn == Fn::Ortho);
+    CHECK(s.calls[0].args[1].real == 640.0);
+    CHECK(s.calls[0].args[4].real == -1.0);
+    CHECK(s.calls[0].args[5].real == 1.0);
+  }
+  SECTION("inside glBegin/glEnd the GL calls are what GL rejects, as a program's would be") {
+    const Scene s = parse("glBegin(GL_POINTS);\ngluOrtho2D(0, 1, 0, 1);\nglEnd();");
+    REQUIRE(s.calls.size() == 3);
+    CHECK(s.calls[1].fn == Fn::Ortho);
+    CHECK(s.calls[1].where.line == 2);
+  }
+  SECTION("arguments are C doubles: wrong counts are errors") {
+    CHECK(error_of("gluLookAt(0, 0, 5, 0, 0, 0, 0, 1);") == "t.scn:1:1: error: gluLookAt takes 9 arguments, got 8");
+  }
 }

@@ -84,6 +84,9 @@ enum class Fn : uint16_t {
   StencilFunc, StencilOp, StencilMask, ClearStencil, Scissor, LogicOp, ClipPlane,
   TexEnvf, TexEnvi, TexEnvfv, TexEnviv, TexParameterf, TexParameteri, TexParameterfv, TexParameteriv,
   TexGeni, TexGenf, TexGend, TexGeniv, TexGenfv, TexGendv, BindTexture, DeleteTextures, TexImage1D, TexImage2D,
+  // GLU's viewing calls: the parser writes them as the GL calls GLU makes (they are never in
+  // Scene::calls), as a recording of a program that calls them has them.
+  gluPerspective, gluLookAt, gluOrtho2D,
   // GLUT
   glutInitWindowSize, glutInitDisplayMode, glutSwapBuffers,
   glutSolidSphere, glutWireSphere, glutSolidTorus, glutWireTorus, glutSolidCube, glutWireCube,
