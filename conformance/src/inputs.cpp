@@ -116,7 +116,7 @@ std::filesystem::path PreparedInputs::make(const std::filesystem::path& source) 
       io.last_frame = options_.frames->last.value_or(-1);
     }
     const scenes::TraceImportResult r = scenes::import_trace(source, io);
-    if (!r.ok) throw InputError(source.string() + ": " + r.message);
+    if (!r.ok) throw InputError(r.message);  // it names the trace
     text = r.scene_text;
   }
   const std::filesystem::path scene = dir_ / (stem + source.extension().string() + ".scn");

@@ -11,7 +11,10 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
 #include <fstream>
+#include <map>
+#include <random>
 #include <sstream>
 
 #include "fixedlight/conformance/inputs.h"
@@ -421,6 +424,48 @@ fl::scenes::Scene recorded(const fs::path& source, const fc::InputOptions& o = {
 
 }  // namespace
 
+TEST_CASE("a scene's GLU calls give GL the matrices libGLU gives to the bit", "[conformance][programs]") {
+  // The same gluPerspective, gluLookAt and gluOrtho2D calls in a program (recorded: the GL calls
+  // the system's libGLU makes) and in a scene (the parser's own arithmetic): the same stream.
+  std::mt19937_64 rng(12);
+  std::uniform_real_distribution<double> coord(-50.0, 50.0), unit(-1.0, 1.0), angle(1.0, 179.0),
+      aspect(0.1, 8.0), near_plane(0.01, 5.0);
+  std::string calls;
+  const auto lit = [](double v) { return fmt::format("{}", v); };  // shortest round-trip literal
+  for (int k = 0; k < 60; ++k) {
+    calls += fmt::format("glLoadIdentity();\ngluPerspective({}, {}, {}, {});\n", lit(angle(rng)), lit(aspect(rng)),
+                         lit(near_plane(rng)), lit(near_plane(rng) + 100.0 * std::abs(unit(rng))));
+    calls += fmt::format("gluLookAt({}, {}, {}, {}, {}, {}, {}, {}, {});\n", lit(coord(rng)), lit(coord(rng)),
+                         lit(coord(rng)), lit(coord(rng)), lit(coord(rng)), lit(coord(rng)), lit(unit(rng)),
+                         lit(unit(rng)), lit(unit(rng)));
+    calls += fmt::format("gluOrtho2D({}, {}, {}, {});\n", lit(coord(rng)), lit(coord(rng)), lit(coord(rng)),
+                         lit(coord(rng)));
+  }
+  // Degenerate ones: GLU returns early, or normalises a zero vector (left as it is).
+  calls += "gluPerspective(45.0, 1.0, 2.0, 2.0);\ngluPerspective(0.0, 1.0, 1.0, 10.0);\n"
+           "gluPerspective(45.0, 0.0, 1.0, 10.0);\ngluLookAt(1, 2, 3, 1, 2, 3, 0, 1, 0);\n"
+           "gluLookAt(0, 0, 5, 0, 0, 0, 0, 0, 1);\ngluLookAt(0, 0, 0, 0, 0, -1, 0, 1e-30, 0);\n";
+  const fs::path p = write_program("glu_calls", glut_program("  glClear(GL_COLOR_BUFFER_BIT);\n" + calls +
+                                                             "  glBegin(GL_POINTS); glVertex3f(0.5f, 0.5f, 0.5f); glEnd();\n"
+                                                             "  glFlush();",
+                                                             "#include <GL/glu.h>\n"));
+  const fs::path scene = work_dir("programs") / "glu_calls.scn";
+  std::ofstream(scene) << "glutInitWindowSize(48, 40);\nglutInitDisplayMode(GLUT_SINGLE | GLUT_RGB | GLUT_DEPTH);\n"
+                          "glDrawBuffer(GL_FRONT);\nglReadBuffer(GL_FRONT);\nglViewport(0, 0, 48, 40);\n"
+                          "glClear(GL_COLOR_BUFFER_BIT);\n"
+                       << calls << "glBegin(GL_POINTS); glVertex3f(0.5f, 0.5f, 0.5f); glEnd();\nglFlush();\n";
+  fc::PreparedInputs inputs;
+  const std::vector<std::string> from_program = stream_of(inputs.scene_for(p));
+  const std::vector<std::string> from_scene = stream_of(scene);
+  REQUIRE(from_program.size() > 300);
+  std::size_t k = 0;
+  while (k < from_program.size() && k < from_scene.size() && from_program[k] == from_scene[k]) ++k;
+  INFO("the first difference, at line " << k << ":\n  program: "
+                                        << (k < from_program.size() ? from_program[k] : "(end)")
+                                        << "\n  scene:   " << (k < from_scene.size() ? from_scene[k] : "(end)"));
+  CHECK(from_program == from_scene);
+}
+
 TEST_CASE("a recording holds the program's own values, bit for bit", "[conformance][programs]") {
   const fs::path p = write_program("exact_values", glut_program(R"(
   GLfloat m[4] = { 0.1f, 1e-40f, -0.0f, 3.4028235e38f };
@@ -521,6 +566,47 @@ static void mouse(int b, int s, int x, int y) { (void)x; (void)y; if (b == GLUT_
     CHECK(sizes[2] == 0.5 + 0.1 + 0.2);
     CHECK(sizes[3] == 0.1);
   }
+  SECTION("wait: the program runs on its own, timers and idle function, and the events decide the frames") {
+    // A timer every 100 ms brightens the clear colour; an idle function turns the cube.
+    const fs::path p = write_program("wait", glut_program(R"(
+  glClearColor(0.1f * ticks, 0.0f, 0.0f, 1.0f);
+  glClear(GL_COLOR_BUFFER_BIT);
+  glRotatef(angle, 0, 0, 1);
+  glutWireCube(size);
+  glutSwapBuffers();)", R"(
+static int ticks = 0;
+static float angle = 0.0f;
+static double size = 0.5;
+static void tick(int v) { ++ticks; glutTimerFunc(100, tick, v); }
+static void idle(void) { angle += 1.0f; glutPostRedisplay(); }
+static void key(unsigned char k, int x, int y) { (void)x; (void)y; if (k == 'i') glutIdleFunc(idle); if (k == 'b') size = 0.9; }
+#define glutMainLoop() (glutTimerFunc(100, tick, 0), glutKeyboardFunc(key), glutMainLoop()))", "GLUT_DOUBLE | GLUT_RGB"));
+    const fs::path events = p.parent_path() / "wait.events";
+    // Without an idle function a wait draws nothing; the timers still fire (tick 3 by 350 ms).
+    std::ofstream(events) << "wait 350\nkey i\nwait 48\nkey b\n";
+    fc::InputOptions o;
+    o.events = events;
+    const fl::scenes::Scene s = recorded(p, o);
+    std::vector<double> reds, angles, sizes;
+    for (const Call& c : s.calls) {
+      if (c.fn == Fn::ClearColor) reds.push_back(c.args[0].real);
+      if (c.fn == Fn::Rotatef) angles.push_back(c.args[0].real);
+      if (c.fn == Fn::glutWireCube) sizes.push_back(c.args[0].real);
+    }
+    // Frame 0 (the first display), frame 1 (key i's redisplay, ticks 3), then the idle function
+    // draws for the 48 ms wait: 16 ms a frame, 3 frames; then key b's frame; then the end.
+    CHECK(s.frame_ends.size() == 6);
+    REQUIRE(reds.size() == 6);
+    CHECK(reds[0] == 0.0);
+    CHECK(reds[1] == static_cast<double>(0.1f * 3));
+    REQUIRE(angles.size() == 6);
+    CHECK(angles[1] == 0.0);
+    CHECK(angles[2] == 1.0);
+    CHECK(angles[4] == 3.0);
+    REQUIRE(sizes.size() == 6);
+    CHECK(sizes[4] == 0.5);
+    CHECK(sizes[5] == 0.9);
+  }
   SECTION("display lists are expanded where they are called; GLU arrives as the GL calls it makes") {
     const fs::path p = write_program("lists", glut_program(R"(
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -583,6 +669,16 @@ TEST_CASE("programs that cannot be recorded are named errors", "[conformance][pr
     const std::string e = input_error(write_program("no_glut", "#include <stdio.h>\nint main(void) { puts(\"hi\"); return 0; }\n"));
     CHECK(e.find("without starting GLUT") != std::string::npos);
     CHECK(e.find("hi") != std::string::npos);  // what it printed
+  }
+  SECTION("a program that makes no window, or ends before its display function ran, drew nothing") {
+    CHECK(input_error(write_program("no_window", "#include <GL/glut.h>\n#include <stdio.h>\nint main(int c, char** v) "
+                                                 "{ glutInit(&c, v); puts(\"bye\"); return 0; }\n"))
+              .find("the program ended without creating a GLUT window (glutCreateWindow): it drew nothing") !=
+          std::string::npos);
+    CHECK(input_error(write_program("no_loop", "#include <GL/glut.h>\nint main(int c, char** v) { glutInit(&c, v); "
+                                               "glutCreateWindow(\"x\"); return 0; }\n"))
+              .find("the program ended before glutMainLoop called its display function: it drew nothing") !=
+          std::string::npos);
   }
   SECTION("a bad events file names the line and column") {
     const fs::path p = write_program("ok", glut_program("  glClear(GL_COLOR_BUFFER_BIT);\n  glFlush();"));
@@ -661,6 +757,41 @@ TEST_CASE("a trace's floats are the ones it stores, not apitrace dump's 7 digits
   // glFlush then glXSwapBuffers is one glutSwapBuffers, one frame.
   CHECK(s.calls.back().fn == Fn::glutSwapBuffers);
   CHECK(s.frame_ends.size() == 1);
+}
+
+TEST_CASE("a trace's other GL contexts (freeglut's menu windows) are not the program's drawing", "[conformance][traces]") {
+  // glutdino.c makes a menu: freeglut gives its window a context of its own (config without
+  // depth) and calls glViewport in it. Only the program's window counts: its config, its calls,
+  // its swaps.
+  using T = TraceWriter;
+  const auto menu_window = [](TraceWriter& t, bool draws) {
+    t.call("glXChooseFBConfig", {"dpy", "screen", "attribList", "nitems"},
+           {T::u(1), T::u(0), T::list({T::e(5), T::e(1), T::e(0)}), T::list({T::u(1)})});
+    t.call("glXMakeContextCurrent", {"dpy", "draw", "read", "ctx"}, {T::u(1), T::u(7), T::u(7), T::u(8)});
+    t.call("glViewport", {"x", "y", "width", "height"}, {T::u(0), T::u(0), T::u(90), T::u(40)}, true);
+    t.call("glViewport", {"x", "y", "width", "height"}, {T::u(0), T::u(0), T::u(90), T::u(40)});
+    if (draws) t.call("glClear", {"mask"}, {T::u(GL_COLOR_BUFFER_BIT)});
+    t.call("glXSwapBuffers", {"dpy", "drawable"}, {T::u(1), T::u(7)});
+    t.call("glXMakeContextCurrent", {"dpy", "draw", "read", "ctx"}, {T::u(1), T::u(2), T::u(2), T::u(3)});
+  };
+  TraceWriter t;
+  glut_prologue(t, 32, 24);
+  menu_window(t, false);
+  t.call("glClear", {"mask"}, {T::u(GL_COLOR_BUFFER_BIT)});
+  t.call("glXSwapBuffers", {"dpy", "drawable"}, {T::u(1), T::u(2)});
+  const fl::scenes::TraceImportResult r = fl::scenes::import_trace(write_trace("menu", t.file()));
+  REQUIRE(r.ok);
+  const fl::scenes::Scene s = fl::scenes::parse_scene(r.scene_text, "menu.scn");
+  CHECK(s.window_width == 32);
+  CHECK(s.display_mode == (fl::scenes::kGlutDouble | fl::scenes::kGlutDepth));  // the first config's
+  CHECK(s.frame_ends.size() == 1);                                               // the menu's swap is not a frame
+  for (const Call& c : s.calls) CHECK(c.fn != Fn::Viewport);                     // nor its glViewport a call
+  TraceWriter drawing;
+  glut_prologue(drawing, 32, 24);
+  menu_window(drawing, true);
+  CHECK(import_error(write_trace("menu_draws", drawing.file()))
+            .find("drawing in a second GL context (another window) is not supported by fixedlight (1 call)") !=
+        std::string::npos);
 }
 
 TEST_CASE("traces that cannot be imported are named errors", "[conformance][traces][errors]") {

@@ -132,6 +132,13 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
     };
     bool pending_flush = false;  // freeglut's glutSwapBuffers is glFlush then glXSwapBuffers
     int frames_seen = 0;
+    // The program's window: the first config it chooses, the first context it makes current and
+    // that call's drawable. GLUT's other windows (freeglut's menu windows have their own context,
+    // whose glViewport the trace holds) are not the program's drawing: their calls are dropped,
+    // and drawing in them is named as unsupported.
+    bool have_mode = false;
+    std::optional<int64_t> main_context, main_drawable;
+    bool in_main_context = true;
 
     const auto feed = [&](Fn fn, std::span<const ProgramArg> args) {
       stream.call(fn, args);
@@ -151,7 +158,8 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
       };
       // ---- the window system
       if (starts(n, "glX") || starts(n, "egl") || starts(n, "wgl") || starts(n, "CGL")) {
-        if (n == "glXChooseFBConfig" || n == "glXChooseVisual" || n == "eglChooseConfig") {
+        if ((n == "glXChooseFBConfig" || n == "glXChooseVisual" || n == "eglChooseConfig") && !have_mode) {
+          have_mode = true;
           const auto a = attributes(arg(n == "eglChooseConfig" ? 1 : 2), n == "glXChooseVisual");
           mode = n == "eglChooseConfig" ? kGlutDoubleBit : 0;
           if (auto it = a.find(kGlxDoublebuffer); n != "eglChooseConfig" && it != a.end() && it->second) mode |= kGlutDoubleBit;
@@ -182,10 +190,24 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
           if (a.count(kEglContextProfileMask) && (a.at(kEglContextProfileMask) & 1))
             throw StreamError("the trace is of a core-profile OpenGL program, which has no fixed-function pipeline");
           (void)kEglContextClientVersion;
+        } else if (n == "glXMakeCurrent" || n == "glXMakeContextCurrent" || n == "eglMakeCurrent" ||
+                   n == "wglMakeCurrent") {
+          // (dpy, drawable, ctx), (dpy, draw, read, ctx), (dpy, draw, read, ctx), (hdc, hglrc)
+          const std::size_t ctx_arg = n == "glXMakeCurrent" ? 2 : n == "wglMakeCurrent" ? 1 : 3;
+          const int64_t ctx = arg(ctx_arg) ? arg(ctx_arg)->as_integer() : 0;
+          const int64_t drawable = arg(n == "wglMakeCurrent" ? 0 : 1) ? arg(n == "wglMakeCurrent" ? 0 : 1)->as_integer() : 0;
+          if (!main_context && ctx != 0) {
+            main_context = ctx;
+            main_drawable = drawable;
+          }
+          in_main_context = !main_context || ctx == *main_context;
         } else if (n == "glXSwapBuffers" || n == "eglSwapBuffers" || n == "wglSwapBuffers") {
-          pending_flush = false;  // freeglut's own flush before the swap: part of glutSwapBuffers
-          feed(Fn::glutSwapBuffers, {});
-          ++frames_seen;
+          const int64_t drawable = arg(n == "wglSwapBuffers" ? 0 : 1) ? arg(n == "wglSwapBuffers" ? 0 : 1)->as_integer() : 0;
+          if (!main_drawable || drawable == *main_drawable) {
+            pending_flush = false;  // freeglut's own flush before the swap: part of glutSwapBuffers
+            feed(Fn::glutSwapBuffers, {});
+            ++frames_seen;
+          }
         }
         continue;
       }
@@ -196,6 +218,12 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
       if (!gl_thread) gl_thread = call.thread;
       if (call.thread != *gl_thread)
         throw StreamError("the trace makes GL calls from more than one thread (call " + std::to_string(call.no) + ")");
+      if (!in_main_context) {
+        if (n == "glBegin" || (starts(n, "glDraw") && !starts(n, "glDrawBuffer")) || n == "glClear" || n == "glCallList" || n == "glCallLists" ||
+            starts(n, "glRect") || n == "glArrayElement")
+          count_unsupported("drawing in a second GL context (another window)");
+        continue;
+      }
       // ---- apitrace's own calls: the drawable's size
       if (call.fake && (n == "glViewport" || n == "glScissor")) {
         if (n == "glViewport" && !have_size && arg(2) && arg(3)) {
@@ -283,7 +311,7 @@ TraceImportResult import_trace(const std::filesystem::path& trace, const TraceIm
   } catch (const StreamError& e) {
     result.message = trace.string() + ": " + e.what();
   } catch (const ParseError& e) {
-    result.message = std::string("the trace draws with what the scene language cannot take: ") + e.what();
+    result.message = trace.string() + ": the trace draws with what the scene language cannot take: " + e.what();
   }
   return result;
 }
