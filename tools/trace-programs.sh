@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Makes the apitrace traces of the corpus's C programs (scenes/corpus/*.c -> *.trace), the way the
-# committed ones were made: each program compiled with cc against freeglut, run under
-# `apitrace trace` on a private Xvfb display, its PROGRAM.events delivered as real X input with
-# xdotool (a key press per `key`, a click per `click`), then ESC, which each of them quits on.
+# committed ones were made: each program compiled with $CC (cc) and $FIXEDLIGHT_CFLAGS against
+# freeglut, run under `apitrace trace` on a private Xvfb display, its PROGRAM.events delivered as
+# real X input with xdotool (a key press per `key`, a click per `click`), then ESC, which the
+# corpus's programs quit on (another program gets SIGTERM 3 s later; apitrace writes the trace out).
 # Not part of the tests (they read the committed traces); it needs apitrace, xvfb and xdotool:
 #   apt-get install apitrace xvfb xauth xdotool freeglut3-dev
 #
@@ -45,7 +46,7 @@ for src in "${programs[@]}"; do
 cd "$dir"
 apitrace trace -o "$work/$name.trace" "$work/$name" >"$work/$name.log" 2>&1 &
 pid=\$!
-WID=\$(xdotool search --sync --name "$name" | head -n 1)
+WID=\$(xdotool search --sync --onlyvisible --name "." | head -n 1)  # the only named window on this display
 sleep 1
 xdotool mousemove --window \$WID 10 10
 while read -r line; do
@@ -53,7 +54,10 @@ while read -r line; do
   sleep 0.4
 done < "$work/$name.xdo"
 xdotool key Escape
-wait \$pid
+# A program that does not quit on ESC gets SIGTERM after 3 s (apitrace writes out the trace on it).
+for i in 1 2 3 4 5 6; do kill -0 \$pid 2>/dev/null || break; sleep 0.5; done
+pkill -TERM -f "^$work/$name\$" 2>/dev/null || true
+wait \$pid || true
 EOF
   chmod +x "$work/$name.run"
   timeout 120 xvfb-run -a -s "-screen 0 640x480x24" "$work/$name.run"
