@@ -677,7 +677,7 @@ TEST_CASE("programs that cannot be recorded are named errors", "[conformance][pr
           std::string::npos);
     CHECK(input_error(write_program("no_loop", "#include <GL/glut.h>\nint main(int c, char** v) { glutInit(&c, v); "
                                                "glutCreateWindow(\"x\"); return 0; }\n"))
-              .find("the program ended before glutMainLoop called its display function: it drew nothing") !=
+              .find("the program ended before it drew a frame (glutMainLoop never called its display function)") !=
           std::string::npos);
   }
   SECTION("a bad events file names the line and column") {

@@ -399,8 +399,8 @@ void finish_and_exit(int code) {
   if (r.idle || !r.timers.empty()) status_line("animated");
   if (r.stream && r.windows == 0) {
     status_line("error\tthe program ended without creating a GLUT window (glutCreateWindow): it drew nothing");
-  } else if (r.stream && r.displays == 0) {
-    status_line("error\tthe program ended before glutMainLoop called its display function: it drew nothing");
+  } else if (r.stream && r.displays == 0 && r.stream->frames_ended() == 0) {
+    status_line("error\tthe program ended before it drew a frame (glutMainLoop never called its display function)");
   } else if (r.stream) {
     std::string text;
     try {
