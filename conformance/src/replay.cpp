@@ -58,7 +58,9 @@ bool is_shape(Fn f) {
     case Fn::glutSolidSphere: case Fn::glutWireSphere: case Fn::glutSolidTorus:
     case Fn::glutWireTorus: case Fn::glutSolidCube: case Fn::glutWireCube:
     case Fn::glutSolidCone: case Fn::glutWireCone: case Fn::glutSolidTeapot:
-    case Fn::glutWireTeapot:
+    case Fn::glutWireTeapot: case Fn::glutSolidTetrahedron: case Fn::glutWireTetrahedron:
+    case Fn::glutSolidOctahedron: case Fn::glutWireOctahedron: case Fn::glutSolidDodecahedron:
+    case Fn::glutWireDodecahedron: case Fn::glutSolidIcosahedron: case Fn::glutWireIcosahedron:
       return true;
     default:
       return false;

@@ -942,6 +942,14 @@ void FGAPIENTRY glutWireTorus(double a, double b, GLint s, GLint t) {
 }
 void FGAPIENTRY glutSolidCube(double s) { fl::record::shape(Fn::glutSolidCube, {pa(s)}); }
 void FGAPIENTRY glutWireCube(double s) { fl::record::shape(Fn::glutWireCube, {pa(s)}); }
+void FGAPIENTRY glutSolidTetrahedron(void) { fl::record::shape(Fn::glutSolidTetrahedron, {}); }
+void FGAPIENTRY glutWireTetrahedron(void) { fl::record::shape(Fn::glutWireTetrahedron, {}); }
+void FGAPIENTRY glutSolidOctahedron(void) { fl::record::shape(Fn::glutSolidOctahedron, {}); }
+void FGAPIENTRY glutWireOctahedron(void) { fl::record::shape(Fn::glutWireOctahedron, {}); }
+void FGAPIENTRY glutSolidDodecahedron(void) { fl::record::shape(Fn::glutSolidDodecahedron, {}); }
+void FGAPIENTRY glutWireDodecahedron(void) { fl::record::shape(Fn::glutWireDodecahedron, {}); }
+void FGAPIENTRY glutSolidIcosahedron(void) { fl::record::shape(Fn::glutSolidIcosahedron, {}); }
+void FGAPIENTRY glutWireIcosahedron(void) { fl::record::shape(Fn::glutWireIcosahedron, {}); }
 void FGAPIENTRY glutSolidCone(double a, double b, GLint s, GLint t) {
   fl::record::shape(Fn::glutSolidCone, {pa(a), pa(b), pa(s), pa(t)});
 }

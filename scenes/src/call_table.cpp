@@ -286,6 +286,14 @@ constexpr std::array kCalls = {
        kDraws | kGlutShape),
     fn("glutSolidTeapot", Fn::glutSolidTeapot, {P{Param::CDouble, "size"}}, 0, kDraws | kGlutShape),
     fn("glutWireTeapot", Fn::glutWireTeapot, {P{Param::CDouble, "size"}}, 0, kDraws | kGlutShape),
+    fn("glutSolidTetrahedron", Fn::glutSolidTetrahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutWireTetrahedron", Fn::glutWireTetrahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutSolidOctahedron", Fn::glutSolidOctahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutWireOctahedron", Fn::glutWireOctahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutSolidDodecahedron", Fn::glutSolidDodecahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutWireDodecahedron", Fn::glutWireDodecahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutSolidIcosahedron", Fn::glutSolidIcosahedron, {}, 0, kDraws | kGlutShape),
+    fn("glutWireIcosahedron", Fn::glutWireIcosahedron, {}, 0, kDraws | kGlutShape),
 };
 
 static_assert(kCalls.size() == static_cast<std::size_t>(Fn::Count_), "one row per Fn");

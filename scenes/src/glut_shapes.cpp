@@ -9,6 +9,7 @@
 #include <math.h>  // ::sincos (GNU), the very libm entry point freeglut's compiled code calls
 
 #include <array>
+#include <span>
 #include <cmath>
 #include <cstdlib>
 #include <numbers>
@@ -169,31 +170,167 @@ bool torus_arrays(float inner, float outer, int sides, int rings, ShapeMesh& m) 
 }
 
 // ---------------------------------------------------------------------------------------------
-// Cube: 6 faces x 4 corners, each face with its own flat normal, in the face order
-// +z, +x, +y, -x, -y, -z.
-constexpr float kCubeCorners[8][3] = {
-    {.5f, .5f, .5f},   {-.5f, .5f, .5f},  {-.5f, -.5f, .5f}, {.5f, -.5f, .5f},
-    {.5f, -.5f, -.5f}, {.5f, .5f, -.5f},  {-.5f, .5f, -.5f}, {-.5f, -.5f, -.5f},
-};
-constexpr float kCubeFaceNormals[6][3] = {
-    {0.f, 0.f, 1.f}, {1.f, 0.f, 0.f}, {0.f, 1.f, 0.f}, {-1.f, 0.f, 0.f}, {0.f, -1.f, 0.f}, {0.f, 0.f, -1.f},
-};
-constexpr int kCubeFaceCorners[6][4] = {
-    {0, 1, 2, 3}, {0, 3, 4, 5}, {0, 5, 6, 1}, {1, 6, 7, 2}, {7, 4, 3, 2}, {4, 7, 6, 5},
+// Polyhedra (fg_geometry.c's "platonic solids" and the cube): a table of corners, one normal per
+// face and each face's corners; freeglut copies corner and face normal out for every face
+// (fghGenerateGeometryWithIndexArray), draws triangular faces with one glDrawArrays(GL_TRIANGLES),
+// splits quads (0,1,2, 0,2,3) and pentagons (0,1,2, 0,2,4, 4,2,3) into triangles for one
+// glDrawElements, and draws each face's outline as a GL_LINE_LOOP. The numbers are freeglut's
+// float literals, written the same so that they round to the same floats.
+struct Polyhedron {
+  std::span<const float> corners;  // xyz
+  std::span<const float> normals;  // xyz per face
+  std::span<const uint8_t> faces;  // corner indices, `edges` per face
+  int edges;
 };
 
-ShapeMesh cube_arrays(float size) {
+constexpr float kCubeCorners[] = {
+    .5f, .5f, .5f,   -.5f, .5f, .5f,  -.5f, -.5f, .5f, .5f, -.5f, .5f,
+    .5f, -.5f, -.5f, .5f, .5f, -.5f,  -.5f, .5f, -.5f, -.5f, -.5f, -.5f,
+};
+constexpr float kCubeNormals[] = {
+    0.0f, 0.0f, 1.0f, 1.0f, 0.0f, 0.0f, 0.0f, 1.0f, 0.0f, -1.0f, 0.0f, 0.0f, 0.0f, -1.0f, 0.0f, 0.0f, 0.0f, -1.0f,
+};
+constexpr uint8_t kCubeFaces[] = {0, 1, 2, 3, 0, 3, 4, 5, 0, 5, 6, 1, 1, 6, 7, 2, 7, 4, 3, 2, 4, 7, 6, 5};
+
+// A dodecahedron: two pentagons on each face of a cube, x = (sqrt(5) - 1) / 2, z = (1 + sqrt(5)) / 2.
+constexpr float kDodecahedronCorners[] = {
+    0.0f, 1.61803398875f, 0.61803398875f,    -1.0f, 1.0f, 1.0f,
+    -0.61803398875f, 0.0f, 1.61803398875f,   0.61803398875f, 0.0f, 1.61803398875f,
+    1.0f, 1.0f, 1.0f,                         0.0f, 1.61803398875f, -0.61803398875f,
+    1.0f, 1.0f, -1.0f,                        0.61803398875f, 0.0f, -1.61803398875f,
+    -0.61803398875f, 0.0f, -1.61803398875f,  -1.0f, 1.0f, -1.0f,
+    0.0f, -1.61803398875f, 0.61803398875f,   1.0f, -1.0f, 1.0f,
+    -1.0f, -1.0f, 1.0f,                       0.0f, -1.61803398875f, -0.61803398875f,
+    -1.0f, -1.0f, -1.0f,                      1.0f, -1.0f, -1.0f,
+    1.61803398875f, -0.61803398875f, 0.0f,   1.61803398875f, 0.61803398875f, 0.0f,
+    -1.61803398875f, 0.61803398875f, 0.0f,   -1.61803398875f, -0.61803398875f, 0.0f,
+};
+constexpr float kDodecahedronNormals[] = {
+    0.0f, 0.525731112119f, 0.850650808354f,   0.0f, 0.525731112119f, -0.850650808354f,
+    0.0f, -0.525731112119f, 0.850650808354f,  0.0f, -0.525731112119f, -0.850650808354f,
+    0.850650808354f, 0.0f, 0.525731112119f,   -0.850650808354f, 0.0f, 0.525731112119f,
+    0.850650808354f, 0.0f, -0.525731112119f,  -0.850650808354f, 0.0f, -0.525731112119f,
+    0.525731112119f, 0.850650808354f, 0.0f,   0.525731112119f, -0.850650808354f, 0.0f,
+    -0.525731112119f, 0.850650808354f, 0.0f,  -0.525731112119f, -0.850650808354f, 0.0f,
+};
+constexpr uint8_t kDodecahedronFaces[] = {
+    0,  1,  2,  3,  4,  5,  6,  7,  8,  9,  10, 11, 3,  2,  12, 13, 14, 8,  7,  15,
+    3,  11, 16, 17, 4,  2,  1,  18, 19, 12, 7,  6,  17, 16, 15, 8,  14, 19, 18, 9,
+    17, 6,  5,  0,  4,  16, 11, 10, 13, 15, 18, 1,  0,  5,  9,  19, 14, 13, 10, 12,
+};
+
+constexpr float kIcosahedronCorners[] = {
+    1.0f, 0.0f, 0.0f,
+    0.447213595500f, 0.894427191000f, 0.0f,
+    0.447213595500f, 0.276393202252f, 0.850650808354f,
+    0.447213595500f, -0.723606797748f, 0.525731112119f,
+    0.447213595500f, -0.723606797748f, -0.525731112119f,
+    0.447213595500f, 0.276393202252f, -0.850650808354f,
+    -0.447213595500f, -0.894427191000f, 0.0f,
+    -0.447213595500f, -0.276393202252f, 0.850650808354f,
+    -0.447213595500f, 0.723606797748f, 0.525731112119f,
+    -0.447213595500f, 0.723606797748f, -0.525731112119f,
+    -0.447213595500f, -0.276393202252f, -0.850650808354f,
+    -1.0f, 0.0f, 0.0f,
+};
+constexpr float kIcosahedronNormals[] = {
+    0.760845213037948f, 0.470228201835026f, 0.341640786498800f,
+    0.760845213036861f, -0.179611190632978f, 0.552786404500000f,
+    0.760845213033849f, -0.581234022404097f, 0.0f,
+    0.760845213036861f, -0.179611190632978f, -0.552786404500000f,
+    0.760845213037948f, 0.470228201835026f, -0.341640786498800f,
+    0.179611190628666f, 0.760845213037948f, 0.552786404498399f,
+    0.179611190634277f, -0.290617011204044f, 0.894427191000000f,
+    0.179611190633958f, -0.940456403667806f, 0.0f,
+    0.179611190634278f, -0.290617011204044f, -0.894427191000000f,
+    0.179611190628666f, 0.760845213037948f, -0.552786404498399f,
+    -0.179611190633958f, 0.940456403667806f, 0.0f,
+    -0.179611190634277f, 0.290617011204044f, 0.894427191000000f,
+    -0.179611190628666f, -0.760845213037948f, 0.552786404498399f,
+    -0.179611190628666f, -0.760845213037948f, -0.552786404498399f,
+    -0.179611190634277f, 0.290617011204044f, -0.894427191000000f,
+    -0.760845213036861f, 0.179611190632978f, -0.552786404500000f,
+    -0.760845213033849f, 0.581234022404097f, 0.0f,
+    -0.760845213036861f, 0.179611190632978f, 0.552786404500000f,
+    -0.760845213037948f, -0.470228201835026f, 0.341640786498800f,
+    -0.760845213037948f, -0.470228201835026f, -0.341640786498800f,
+};
+constexpr uint8_t kIcosahedronFaces[] = {
+    0, 1, 2,  0, 2,  3, 0, 3,  4,  0,  4, 5,  0,  5, 1,  1,  8, 2,  2,  7, 3,  3,  6, 4,  4,  10, 5, 5, 9, 1,
+    1, 9, 8,  2, 8,  7, 3, 7,  6,  4,  6, 10, 5,  10, 9, 11, 9, 10, 11, 8, 9,  11, 7, 8,  11, 6,  7, 11, 10, 6,
+};
+
+constexpr float kOctahedronCorners[] = {
+    1.f, 0.f, 0.f, 0.f, 1.f, 0.f, 0.f, 0.f, 1.f, -1.f, 0.f, 0.f, 0.f, -1.f, 0.f, 0.f, 0.f, -1.f,
+};
+constexpr float kOctahedronNormals[] = {  // sqrt(1/3)
+    0.577350269189f,  0.577350269189f,  0.577350269189f,  0.577350269189f,  0.577350269189f,  -0.577350269189f,
+    0.577350269189f,  -0.577350269189f, 0.577350269189f,  0.577350269189f,  -0.577350269189f, -0.577350269189f,
+    -0.577350269189f, 0.577350269189f,  0.577350269189f,  -0.577350269189f, 0.577350269189f,  -0.577350269189f,
+    -0.577350269189f, -0.577350269189f, 0.577350269189f,  -0.577350269189f, -0.577350269189f, -0.577350269189f,
+};
+constexpr uint8_t kOctahedronFaces[] = {0, 1, 2, 0, 5, 1, 0, 2, 4, 0, 4, 5, 3, 2, 1, 3, 1, 5, 3, 4, 2, 3, 5, 4};
+
+// r0 = (1, 0, 0), r1 = (-1/3, 2 sqrt(2)/3, 0), r2,3 = (-1/3, -sqrt(2)/3, +-sqrt(6)/3); each face's
+// normal is minus the corner not on it.
+constexpr float kTetrahedronCorners[] = {
+    1.0f,            0.0f,            0.0f,
+    -0.333333333333f, 0.942809041582f,  0.0f,
+    -0.333333333333f, -0.471404520791f, 0.816496580928f,
+    -0.333333333333f, -0.471404520791f, -0.816496580928f,
+};
+constexpr float kTetrahedronNormals[] = {
+    -1.0f,           0.0f,            0.0f,
+    0.333333333333f, -0.942809041582f, 0.0f,
+    0.333333333333f, 0.471404520791f,  -0.816496580928f,
+    0.333333333333f, 0.471404520791f,  0.816496580928f,
+};
+constexpr uint8_t kTetrahedronFaces[] = {1, 3, 2, 0, 2, 3, 0, 3, 1, 0, 1, 2};
+
+constexpr Polyhedron kCube{kCubeCorners, kCubeNormals, kCubeFaces, 4};
+constexpr Polyhedron kDodecahedron{kDodecahedronCorners, kDodecahedronNormals, kDodecahedronFaces, 5};
+constexpr Polyhedron kIcosahedron{kIcosahedronCorners, kIcosahedronNormals, kIcosahedronFaces, 3};
+constexpr Polyhedron kOctahedron{kOctahedronCorners, kOctahedronNormals, kOctahedronFaces, 3};
+constexpr Polyhedron kTetrahedron{kTetrahedronCorners, kTetrahedronNormals, kTetrahedronFaces, 3};
+
+// Every face's corners with the face's normal. Only the cube is scaled (fghCube multiplies when
+// size != 1; size * c is c bit for bit when size == 1 anyway); the others are drawn as stored.
+ShapeMesh polyhedron_arrays(const Polyhedron& p, float size = 1.0f) {
   ShapeMesh m;
-  m.positions.reserve(72);
-  m.normals.reserve(72);
-  for (int f = 0; f < 6; ++f) {
-    for (int k = 0; k < 4; ++k) {
-      const float* c = kCubeCorners[kCubeFaceCorners[f][k]];
-      // freeglut skips the scaling when size == 1; size * c is then c bit for bit anyway.
+  const std::size_t faces = p.faces.size() / static_cast<std::size_t>(p.edges);
+  m.positions.reserve(p.faces.size() * 3);
+  m.normals.reserve(p.faces.size() * 3);
+  for (std::size_t f = 0; f < faces; ++f) {
+    for (int k = 0; k < p.edges; ++k) {
+      const float* c = &p.corners[3u * p.faces[f * static_cast<std::size_t>(p.edges) + static_cast<std::size_t>(k)]];
       push3(m.positions, size * c[0], size * c[1], size * c[2]);
-      push3(m.normals, kCubeFaceNormals[f][0], kCubeFaceNormals[f][1], kCubeFaceNormals[f][2]);
+      push3(m.normals, p.normals[3 * f], p.normals[3 * f + 1], p.normals[3 * f + 2]);
     }
   }
+  return m;
+}
+
+ShapeMesh solid_polyhedron(const Polyhedron& p, float size = 1.0f) {
+  ShapeMesh m = polyhedron_arrays(p, size);
+  const uint32_t n = static_cast<uint32_t>(m.vertex_count());
+  if (p.edges == 3) {
+    m.draws.push_back(arrays(kTriangles, 0, n));
+    return m;
+  }
+  constexpr uint32_t kQuad[] = {0, 1, 2, 0, 2, 3};
+  constexpr uint32_t kPentagon[] = {0, 1, 2, 0, 2, 4, 4, 2, 3};
+  const std::span<const uint32_t> split = p.edges == 4 ? std::span<const uint32_t>(kQuad) : kPentagon;
+  std::vector<uint32_t> s;
+  for (uint32_t first = 0; first < n; first += static_cast<uint32_t>(p.edges))
+    for (uint32_t k : split) s.push_back(first + k);
+  m.draws.push_back(elements(kTriangles, std::move(s)));
+  return m;
+}
+
+ShapeMesh wire_polyhedron(const Polyhedron& p, float size = 1.0f) {
+  ShapeMesh m = polyhedron_arrays(p, size);
+  const uint32_t e = static_cast<uint32_t>(p.edges);
+  for (uint32_t first = 0; first < m.vertex_count(); first += e) m.draws.push_back(arrays(kLineLoop, first, e));
   return m;
 }
 
@@ -585,21 +722,16 @@ ShapeMesh glut_wire_torus(double inner_radius, double outer_radius, int sides, i
   return m;
 }
 
-ShapeMesh glut_solid_cube(double size) {
-  ShapeMesh m = cube_arrays(static_cast<float>(size));
-  // Each quad (a, b, c, d) becomes triangles (a, b, c) and (a, c, d); one call for all faces.
-  std::vector<uint32_t> s;
-  for (uint32_t f = 0; f < 6; ++f)
-    for (uint32_t k : {0u, 1u, 2u, 0u, 2u, 3u}) s.push_back(4 * f + k);
-  m.draws.push_back(elements(kTriangles, std::move(s)));
-  return m;
-}
-
-ShapeMesh glut_wire_cube(double size) {
-  ShapeMesh m = cube_arrays(static_cast<float>(size));
-  for (uint32_t f = 0; f < 6; ++f) m.draws.push_back(arrays(kLineLoop, 4 * f, 4));
-  return m;
-}
+ShapeMesh glut_solid_cube(double size) { return solid_polyhedron(kCube, static_cast<float>(size)); }
+ShapeMesh glut_wire_cube(double size) { return wire_polyhedron(kCube, static_cast<float>(size)); }
+ShapeMesh glut_solid_tetrahedron() { return solid_polyhedron(kTetrahedron); }
+ShapeMesh glut_wire_tetrahedron() { return wire_polyhedron(kTetrahedron); }
+ShapeMesh glut_solid_octahedron() { return solid_polyhedron(kOctahedron); }
+ShapeMesh glut_wire_octahedron() { return wire_polyhedron(kOctahedron); }
+ShapeMesh glut_solid_dodecahedron() { return solid_polyhedron(kDodecahedron); }
+ShapeMesh glut_wire_dodecahedron() { return wire_polyhedron(kDodecahedron); }
+ShapeMesh glut_solid_icosahedron() { return solid_polyhedron(kIcosahedron); }
+ShapeMesh glut_wire_icosahedron() { return wire_polyhedron(kIcosahedron); }
 
 ShapeMesh glut_solid_teapot(double size) { return glut_solid_teapot(size, size); }
 ShapeMesh glut_wire_teapot(double size) { return glut_wire_teapot(size, size); }
@@ -666,6 +798,15 @@ ShapeMesh glut_shape(const Call& c, double* first_solid_teapot, double* first_wi
     case Fn::glutWireTorus: return glut_wire_torus(r(0), r(1), n(2), n(3));
     case Fn::glutSolidCube: return glut_solid_cube(r(0));
     case Fn::glutWireCube: return glut_wire_cube(r(0));
+    case Fn::glutSolidTetrahedron: return glut_solid_tetrahedron();
+    case Fn::glutWireTetrahedron: return glut_wire_tetrahedron();
+    case Fn::glutSolidOctahedron: return glut_solid_octahedron();
+    case Fn::glutWireOctahedron: return glut_wire_octahedron();
+    case Fn::glutSolidDodecahedron: return glut_solid_dodecahedron();
+    case Fn::glutWireDodecahedron: return glut_wire_dodecahedron();
+    case Fn::glutSolidIcosahedron: return glut_solid_icosahedron();
+    case Fn::glutWireIcosahedron: return glut_wire_icosahedron();
+
     case Fn::glutSolidCone: return glut_solid_cone(r(0), r(1), n(2), n(3));
     case Fn::glutWireCone: return glut_wire_cone(r(0), r(1), n(2), n(3));
     case Fn::glutSolidTeapot:

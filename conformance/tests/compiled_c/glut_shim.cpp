@@ -314,6 +314,22 @@ void FGAPIENTRY glutWireCube(double size) {
   fl::compiled_c::draw_freeglut_11(fl::scenes::glut_wire_cube(size));
 }
 
+void FGAPIENTRY glutSolidTetrahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_solid_tetrahedron()); }
+
+void FGAPIENTRY glutWireTetrahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_wire_tetrahedron()); }
+
+void FGAPIENTRY glutSolidOctahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_solid_octahedron()); }
+
+void FGAPIENTRY glutWireOctahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_wire_octahedron()); }
+
+void FGAPIENTRY glutSolidDodecahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_solid_dodecahedron()); }
+
+void FGAPIENTRY glutWireDodecahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_wire_dodecahedron()); }
+
+void FGAPIENTRY glutSolidIcosahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_solid_icosahedron()); }
+
+void FGAPIENTRY glutWireIcosahedron(void) { fl::compiled_c::draw_freeglut_11(fl::scenes::glut_wire_icosahedron()); }
+
 void FGAPIENTRY glutSolidCone(double base, double height, GLint slices, GLint stacks) {
   fl::compiled_c::draw_freeglut_11(fl::scenes::glut_solid_cone(base, height, slices, stacks));
 }

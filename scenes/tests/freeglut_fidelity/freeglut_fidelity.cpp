@@ -596,6 +596,16 @@ void suite(Stats& st) {
     check(st, "glutWireCube(" + num(s) + ")", [&] { glutWireCube(s); }, glut_wire_cube(s), false);
   }
 
+  // The polyhedra of fixed size.
+  check(st, "glutSolidTetrahedron()", [] { glutSolidTetrahedron(); }, glut_solid_tetrahedron(), false);
+  check(st, "glutWireTetrahedron()", [] { glutWireTetrahedron(); }, glut_wire_tetrahedron(), false);
+  check(st, "glutSolidOctahedron()", [] { glutSolidOctahedron(); }, glut_solid_octahedron(), false);
+  check(st, "glutWireOctahedron()", [] { glutWireOctahedron(); }, glut_wire_octahedron(), false);
+  check(st, "glutSolidDodecahedron()", [] { glutSolidDodecahedron(); }, glut_solid_dodecahedron(), false);
+  check(st, "glutWireDodecahedron()", [] { glutWireDodecahedron(); }, glut_wire_dodecahedron(), false);
+  check(st, "glutSolidIcosahedron()", [] { glutSolidIcosahedron(); }, glut_solid_icosahedron(), false);
+  check(st, "glutWireIcosahedron()", [] { glutWireIcosahedron(); }, glut_wire_icosahedron(), false);
+
   // Teapot: the first call in the process fixes the normals; later sizes only move positions.
   teapot_checks(st, {1.0, 0.5, 2.0, -1.0, 0.0, 1e-3, 100.0, 1.0});
 }

@@ -94,6 +94,15 @@ ShapeMesh glut_solid_torus(double inner_radius, double outer_radius, int sides, 
 ShapeMesh glut_wire_torus(double inner_radius, double outer_radius, int sides, int rings);
 ShapeMesh glut_solid_cube(double size);
 ShapeMesh glut_wire_cube(double size);
+// The polyhedra of fixed size (freeglut's glutSolidTetrahedron(void) and so on).
+ShapeMesh glut_solid_tetrahedron();
+ShapeMesh glut_wire_tetrahedron();
+ShapeMesh glut_solid_octahedron();
+ShapeMesh glut_wire_octahedron();
+ShapeMesh glut_solid_dodecahedron();
+ShapeMesh glut_wire_dodecahedron();
+ShapeMesh glut_solid_icosahedron();
+ShapeMesh glut_wire_icosahedron();
 ShapeMesh glut_solid_cone(double base, double height, int slices, int stacks);
 ShapeMesh glut_wire_cone(double base, double height, int slices, int stacks);
 ShapeMesh glut_solid_teapot(double size);

@@ -91,6 +91,8 @@ enum class Fn : uint16_t {
   glutInitWindowSize, glutInitDisplayMode, glutSwapBuffers,
   glutSolidSphere, glutWireSphere, glutSolidTorus, glutWireTorus, glutSolidCube, glutWireCube,
   glutSolidCone, glutWireCone, glutSolidTeapot, glutWireTeapot,
+  glutSolidTetrahedron, glutWireTetrahedron, glutSolidOctahedron, glutWireOctahedron, glutSolidDodecahedron,
+  glutWireDodecahedron, glutSolidIcosahedron, glutWireIcosahedron,
   Count_
 };
 std::string_view fn_name(Fn f);  // the C name: "glMaterialfv", "glutSolidSphere"
