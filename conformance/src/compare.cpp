@@ -8,10 +8,13 @@
 #include <ostream>
 #include <fstream>
 #include <sstream>
+#include <optional>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "fixedlight/conformance/engine_backend.h"
 #include "fixedlight/conformance/image_io.h"
+#include "fixedlight/lighting/spec_conditions.h"
 #include "fixedlight/scenes/parser.h"
 
 namespace fl::conformance {
@@ -86,6 +89,61 @@ std::vector<ErrorMismatch> modelled_only(const scenes::Scene& scene, std::vector
 void mark_not_comparable(std::vector<PixelDiff>& pixels, const std::vector<SceneComparison::NotComparable>& frames) {
   for (const SceneComparison::NotComparable& nc : frames)
     if (nc.frame < static_cast<int>(pixels.size())) pixels[nc.frame].not_comparable = nc.uses;
+}
+
+// The spec mode's vertices outside tolerance, classified by lighting::spec_conditions: those whose
+// value GL leaves undefined are taken out of the count (the float mode still compares them bit for
+// bit), and the conditions of the rest are recorded for recognition by signature. `spec_run` is
+// the spec mode's run; without kept lighting inputs it is repeated with them.
+void classify_spec_outside(SceneComparison& c, const scenes::Scene& scene, const EngineOptions& spec_options,
+                           const EngineRun<Arithmetic::Spec>& spec_run) {
+  const std::vector<raster::ProcessedDraw<Arithmetic::Spec>>* draws = &spec_run.draws;
+  std::optional<EngineRun<Arithmetic::Spec>> kept;
+  const bool has_inputs = !spec_run.draws.empty() && std::all_of(spec_run.draws.begin(), spec_run.draws.end(),
+                                                                 [](const auto& d) { return d.lighting_inputs != nullptr; });
+  if (!has_inputs) {
+    EngineOptions with = spec_options;
+    with.keep_draws = true;
+    with.keep_lighting_inputs = true;
+    kept = run_engine<Arithmetic::Spec>(scene, with);
+    draws = &kept->draws;
+  }
+  // Where each needed stream index was lit: the draw of the vertex's own marker where it is in
+  // several (a vertex array's element drawn twice), else the first.
+  std::unordered_map<int64_t, std::pair<const raster::ProcessedDraw<Arithmetic::Spec>*, std::size_t>> where;
+  std::unordered_map<int64_t, uint32_t> wanted_draw;
+  for (const VertexDiff::Outside& o : c.spec_diff.outside)
+    if (o.stream_index >= 0) wanted_draw.emplace(o.stream_index, o.draw);
+  for (const auto& d : *draws) {
+    if (!d.lighting_inputs) continue;
+    for (std::size_t i = 0; i < d.stream_index.size(); ++i) {
+      const auto w = wanted_draw.find(static_cast<int64_t>(d.stream_index[i]));
+      if (w == wanted_draw.end()) continue;
+      auto [it, fresh] = where.try_emplace(w->first, &d, i);
+      if (!fresh && d.draw_index == w->second) it->second = {&d, i};
+    }
+  }
+  uint64_t undefined = 0;
+  bool cover = true;
+  uint32_t conditions = 0;
+  for (const VertexDiff::Outside& o : c.spec_diff.outside) {
+    uint32_t cond = 0;
+    const auto it = o.colour_only ? where.find(o.stream_index) : where.end();
+    if (it != where.end()) {
+      const raster::DrawLightingInputs<Arithmetic::Spec>& in = *it->second.first->lighting_inputs;
+      cond = lighting::spec_conditions(in.derived, in.materials, in.vertices[it->second.second]);
+    }
+    if (cond & lighting::kUndefinedDirection) {
+      ++undefined;
+      continue;
+    }
+    cover = cover && cond != 0;
+    conditions |= cond;
+  }
+  c.spec_diff.undefined_by_gl = undefined;
+  c.spec_diff.out_of_tolerance -= undefined;
+  c.spec_conditions = conditions;
+  c.spec_conditions_cover = cover && c.spec_diff.out_of_tolerance > 0;
 }
 
 }  // namespace
@@ -167,6 +225,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   eo.deviations = options.deviations;
   eo.feedback_pass_vbo = true;  // fl32, fl64 and the defect's variation run are diffed as feedback
   eo.time_limit_seconds = options.time_limit_seconds;  // each engine run, like the reference, stops past it
+  // Against llvmpipe the float mode keeps softpipe's order of operations (its tolerance covers
+  // llvmpipe's pow approximation) but takes llvmpipe's answers where NaN or infinity meets an
+  // operation, which no tolerance can cover.
+  eo.llvmpipe_nan = options.driver == Driver::Llvmpipe;
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   EngineOptions so = eo;  // the spec run keeps its draws' lighting inputs for the attribution
   so.keep_draws = so.keep_draws || options.attribute;
@@ -190,6 +252,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto compared = [&](const auto& items) { return without_draws(items, excluded_draws); };
   c.float_diff = diff_vertices(Arithmetic::Float, options.driver, compared(fl32.feedback), compared(ref.feedback));
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, compared(fl64.feedback), compared(ref.feedback));
+  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance) classify_spec_outside(c, scene, so, fl64);
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
     for (const auto& d : fl64.draws) {
@@ -260,6 +323,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                                    gl_error_name(m.reference)));
   }
   c.defect = known_defect_for(c.scene_name, std::string(driver_name(options.driver)));
+  // A variation changes the float mode, which rounds as the reference does. It can explain only a
+  // difference that the float mode shows (vertices, colour sums, pixels, frames or GL errors): where
+  // the float mode matches and only the spec mode differs, every variation would "match" without
+  // explaining anything, so none is credited.
+  bool float_side_pixels_pass = c.engine_frames == c.reference_frames;
+  for (const PixelDiff& p : c.pixels) float_side_pixels_pass = float_side_pixels_pass && p.pass();
+  const bool float_side_differs = (!c.float_diff.pass() && !c.structure_from_llvmpipe_program) ||
+                                  c.float_sums.out_of_tolerance || !float_side_pixels_pass ||
+                                  !c.error_mismatches.empty();
   // Whether the engine with these variations on matches the reference in everything compared:
   // vertices, colour sums, GL errors and (against llvmpipe) pixels.
   const auto explained_by = [&](uint32_t bits) {
@@ -284,9 +356,25 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto recognise = [&](const auto& explains) -> const KnownDefect* {
     for (const KnownDefect& d : known_defects()) {
       const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
-      if (v && (options.variations & v->bit) == 0 && explains(v->bit)) return &d;
+      if (v && (options.variations & v->bit) == 0 && float_side_differs && explains(v->bit)) return &d;
     }
     return nullptr;
+  };
+  // The registered defect whose signature the spec mode's vertices outside tolerance meet, when
+  // they are the only difference: every condition found must belong to a defect for this driver.
+  const auto by_signature = [&]() -> const KnownDefect* {
+    if (float_side_differs || c.spec_sums.out_of_tolerance || !c.spec_conditions_cover) return nullptr;
+    const KnownDefect* first = nullptr;
+    for (uint32_t bit = 1; bit != 0 && bit <= c.spec_conditions; bit <<= 1) {
+      if (!(c.spec_conditions & bit)) continue;
+      const auto& all = known_defects();
+      const auto it = std::find_if(all.begin(), all.end(), [&](const KnownDefect& d) {
+        return d.signature == bit && std::find(d.drivers.begin(), d.drivers.end(), driver_name(options.driver)) != d.drivers.end();
+      });
+      if (it == all.end()) return nullptr;
+      if (!first) first = &*it;
+    }
+    return first;
   };
   if (problems.empty()) {
     c.verdict = Verdict::Pass;
@@ -298,6 +386,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                   "mode with llvmpipe's program arithmetic matches it exactly";
     // Never a silent pass: say what was not compared.
     if (const std::string nc = not_comparable_summary(c); !nc.empty()) c.reason += "; " + nc;
+    if (c.spec_diff.undefined_by_gl)
+      c.reason += fmt::format("; {} vertices whose value GL leaves undefined (the direction of a zero vector) are "
+                              "compared in the float mode only",
+                              c.spec_diff.undefined_by_gl);
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
     // Some defects are the reference's single-precision arithmetic itself: the float mode,
@@ -314,10 +406,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
     const KnownDefect::Variation& variation = *c.defect->variation_for(std::string(driver_name(options.driver)));
-    if (explained_by(variation.bit)) {
+    if (float_side_differs && explained_by(variation.bit)) {
       c.verdict = Verdict::KnownDefect;
       c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
                              problems.front(), variation.name);
+    } else if (!float_side_differs) {
+      c.verdict = Verdict::Fail;
+      c.reason = fmt::format("{} (the listed defect {} does not show: the float mode matches the reference without "
+                             "variation {}, and only the spec mode differs)",
+                             problems.front(), c.defect->id, variation.name);
     } else {
       c.verdict = Verdict::Fail;
       c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
@@ -331,10 +428,23 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::KnownDefect;
     c.reason = fmt::format("{}: {}; recognised by its behaviour: the engine with variation {} matches the reference",
                            d->id, problems.front(), d->variation_for(std::string(driver_name(options.driver)))->name);
+  } else if (const KnownDefect* d = options.recognise_defects ? by_signature() : nullptr) {
+    // Only the spec mode differs, the float mode matches, and every vertex outside tolerance
+    // meets a registered defect's signature (an input beyond float's range).
+    c.defect = d;
+    c.defect_by_behaviour = true;
+    c.defect_by_signature = true;
+    c.verdict = Verdict::KnownDefect;
+    c.reason = fmt::format("{}: {}; recognised by its signature: {}; the float mode, rounding as the reference does, "
+                           "matches the reference",
+                           d->id, problems.front(), lighting::describe_spec_conditions(c.spec_conditions));
   } else {
     c.verdict = Verdict::Fail;
     c.reason = problems.front();
     for (std::size_t i = 1; i < problems.size(); ++i) c.reason += "; " + problems[i];
+    if (!float_side_differs)
+      c.reason += "; the float mode, rounding as the reference does, matches the reference: the exact equation and "
+                  "the reference's single precision part here, and no registered defect names it";
   }
   return c;
 }
@@ -342,6 +452,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
 namespace {
 
 void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
+  if (d.undefined_by_gl)
+    os << fmt::format("  {} vertices whose value GL leaves undefined (the direction of a zero vector) are compared in "
+                      "the float mode only\n",
+                      d.undefined_by_gl);
   if (!d.structure_ok) {
     os << fmt::format("  {:<6} structure differs: {}\n", label, d.structure_message);
     return;
@@ -402,6 +516,7 @@ nlohmann::json stats_json(const VertexDiff& d) {
   j["vertices"] = d.vertices;
   j["stale_colors"] = d.stale_colors;
   j["out_of_tolerance"] = d.out_of_tolerance;
+  j["undefined_by_gl"] = d.undefined_by_gl;
   for (int q = 0; q < kQuantities; ++q) {
     const QuantityStats& s = d.stats[q];
     j["quantities"][std::string(quantity_name(q))] = {
@@ -501,7 +616,10 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
   }
   if (c.defect)
     os << fmt::format("known reference defect {}: {} ({})\n",
-                      c.defect_by_behaviour ? "recognised by its behaviour" : "listed for this scene", c.defect->id,
+                      c.defect_by_signature   ? "recognised by its signature"
+                      : c.defect_by_behaviour ? "recognised by its behaviour"
+                                              : "listed for this scene",
+                      c.defect->id,
                       c.defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
@@ -570,7 +688,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   }
   if (c.defect) {
     j["known_defect"] = c.defect->id;
-    j["known_defect_by"] = c.defect_by_behaviour ? "behaviour" : "scene list";
+    j["known_defect_by"] = c.defect_by_signature ? "signature" : c.defect_by_behaviour ? "behaviour" : "scene list";
   }
   j["not_comparable"] = nlohmann::json::array();
   for (const auto& nc : c.not_comparable)

@@ -68,6 +68,7 @@ EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions&
       },
       options.stream_batches);
   machine_.set_llvmpipe_program(options.llvmpipe_program);
+  machine_.set_llvmpipe_nan(options.llvmpipe_nan);
   if (options.rasterize) {
     // Refused before allocating: the framebuffer, and a copy of it per kept frame at least once.
     const std::size_t need = raster::Framebuffer::bytes_for(scene.window_width, scene.window_height) *

@@ -268,8 +268,9 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
                          c.unmodelled_vbo_splits);
     out += "</p>\n";
     if (c.defect)
-      out += std::string(c.defect_by_behaviour ? "<p>Known reference defect recognised by its behaviour: <b>"
-                                               : "<p>Listed known reference defect: <b>") +
+      out += std::string(c.defect_by_signature   ? "<p>Known reference defect recognised by its signature: <b>"
+                         : c.defect_by_behaviour ? "<p>Known reference defect recognised by its behaviour: <b>"
+                                                 : "<p>Listed known reference defect: <b>") +
              h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
     if (!c.notes.empty()) {
       out += "<ul class=\"notes\">\n";

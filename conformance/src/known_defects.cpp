@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "fixedlight/lighting/derive.h"
+#include "fixedlight/lighting/spec_conditions.h"
 
 namespace fl::conformance {
 
@@ -35,6 +36,11 @@ const std::vector<KnownDefect>& known_defects() {
         }
       }
       if (j.contains("unreproducible")) d.unreproducible = j.at("unreproducible").get<std::string>();
+      if (j.contains("signature")) {
+        const std::string name = j.at("signature").get<std::string>();
+        d.signature = lighting::spec_condition_from_name(name);
+        if (d.signature == 0) throw std::runtime_error("known_defects.json: unknown signature " + name);
+      }
       out.push_back(std::move(d));
     }
     return out;

@@ -49,9 +49,14 @@ std::string_view token_name(raster::FeedbackToken t) {
 
 // Whether one colour channel is inside the policy for this mode and driver.
 bool color_within(Arithmetic mode, Driver driver, double engine, float reference) {
-  // Infinities and NaNs match only themselves (a relative bound would accept anything).
-  if (!std::isfinite(engine) || !std::isfinite(reference))
+  // Infinities and NaNs match only themselves (a relative bound would accept anything), except
+  // that an exact value beyond float's range is the infinity it rounds to: the reference's
+  // format cannot hold it otherwise (colours clamp to 1 either way).
+  if (!std::isfinite(engine) || !std::isfinite(reference)) {
+    if (mode == Arithmetic::Spec && std::isinf(reference) && std::isfinite(engine))
+      return static_cast<float>(engine) == reference;
     return (std::isnan(engine) && std::isnan(reference)) || engine == double(reference);
+  }
   const double d = std::fabs(engine - double(reference));
   if (mode == Arithmetic::Spec)
     return d <= kSpecColorAbsolute.value + kSpecColorRelative.value * std::fabs(double(reference));
@@ -127,7 +132,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       }
       p.reference = r.v[k];
       ++diff.vertices;
-      bool bad = false;
+      bool bad = false, colour_bad = false;
       for (int q = kX; q <= kZ; ++q) diff.stats[q].add(p.engine.window[q], p.reference.window[q]);
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
@@ -148,7 +153,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
           const double d = std::fabs(p.engine.color[c] - double(p.reference.color[c]));
           p.color_error = std::max(p.color_error, std::isnan(d) ? 1e30 : d);
           p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
-          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) bad = true;
+          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true;
         }
         const bool first = diff.vertices - diff.stale_colors == 1;
         if (first || p.color_error > diff.worst_color.color_error ||
@@ -156,7 +161,8 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
           diff.worst_color = p;
         note_worst_color(diff.worst_colors, p);
       }
-      if (bad) {
+      if (bad || colour_bad) {
+        diff.outside.push_back({p.draw, p.stream_index, !bad});
         ++diff.out_of_tolerance;
         if (diff.violations.size() < 8) {
           std::ostringstream os;

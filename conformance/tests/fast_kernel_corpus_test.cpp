@@ -2,6 +2,7 @@
 // program flavours), and streamed array draws against whole ones, feedback and pixels bit for bit.
 #include <catch2/catch.hpp>
 
+#include <cmath>
 #include <cstring>
 
 #include "fixedlight/conformance/engine_backend.h"
@@ -13,9 +14,18 @@ using fl::Arithmetic;
 
 namespace {
 
+// Bit for bit, except that any two NaNs are the same: IEEE leaves a NaN result's sign and payload
+// to the order of the operands, which SIMD code may swap in a commutative operation, and nothing
+// in GL can observe them (degenerate_light_at_vertex.scn has NaN colours).
+bool same_floats(const float* a, const float* b, int n) {
+  for (int i = 0; i < n; ++i)
+    if (!(std::isnan(a[i]) && std::isnan(b[i])) && std::memcmp(&a[i], &b[i], sizeof(float)) != 0) return false;
+  return true;
+}
+
 bool same_vertex(const fl::raster::FeedbackVertex<float>& a, const fl::raster::FeedbackVertex<float>& b) {
-  return std::memcmp(&a.window, &b.window, sizeof a.window) == 0 && std::memcmp(&a.color, &b.color, sizeof a.color) == 0 &&
-         std::memcmp(&a.secondary, &b.secondary, sizeof a.secondary) == 0 && a.source == b.source;
+  return same_floats(&a.window.x, &b.window.x, 3) && same_floats(&a.color.x, &b.color.x, 4) &&
+         same_floats(&a.secondary.x, &b.secondary.x, 4) && a.source == b.source;
 }
 
 // Two runs' feedback (every vertex, bit for bit) and frames (colour and depth) are the same.

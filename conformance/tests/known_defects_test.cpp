@@ -86,3 +86,70 @@ TEST_CASE("a clean comparison tries no variation and names no defect", "[conform
   CHECK(c.verdict == fc::Verdict::Pass);
   CHECK(c.defect == nullptr);
 }
+
+TEST_CASE("a known defect without a variation is recognised by its signature in an unlisted scene",
+          "[conformance][defects]") {
+  // Every defect with a signature (an input beyond float's range: only the spec mode differs),
+  // through its corpus scene renamed, on both drivers.
+  std::size_t recognised = 0;
+  for (const fc::KnownDefect& d : fc::known_defects()) {
+    if (!d.signature || d.scenes.empty()) continue;
+    const fs::path listed = fs::path(FL_CORPUS_DIR) / d.scenes.front();
+    for (const std::string& driver : d.drivers) {
+      INFO(d.id << " through " << listed.filename().string() << " on " << driver);
+      fc::CompareOptions o;
+      o.driver = driver_from(driver);
+      o.attribute = false;
+      const fs::path copy = unlisted_copy(listed, "unlisted_signature_" + std::to_string(recognised) + ".scn");
+      REQUIRE(fc::known_defect_for(copy.filename().string(), driver) == nullptr);
+      const fc::SceneComparison c = fc::compare_scene(copy, o);
+      INFO(c.reason);
+      CHECK(c.verdict == fc::Verdict::KnownDefect);
+      CHECK(c.defect == &d);
+      CHECK(c.defect_by_signature);
+      CHECK(c.float_diff.pass());
+      CHECK_THAT(c.reason, Catch::Contains("recognised by its signature"));
+      ++recognised;
+    }
+  }
+  CHECK(recognised >= 4);  // far-positional-light-vanishes and normal-outside-float-range, two drivers each
+}
+
+TEST_CASE("a difference only the spec mode shows credits no variation", "[conformance][defects]") {
+  // Tiny normals under GL_NORMALIZE differ only in the spec mode (the float mode matches the
+  // reference bit for bit). Every variation would then "match" without explaining anything (the
+  // first in the registry used to be named): the defect named is the one whose signature the
+  // vertices meet, and no variation is.
+  fc::CompareOptions o;
+  o.driver = fc::Driver::Softpipe;
+  o.attribute = false;
+  const fs::path copy = unlisted_copy(fs::path(FL_CORPUS_DIR) / "defect_normal_outside_float_range.scn",
+                                      "unlisted_spec_only.scn");
+  const fc::SceneComparison c = fc::compare_scene(copy, o);
+  INFO(c.reason);
+  CHECK(c.float_diff.pass());
+  CHECK_FALSE(c.spec_diff.pass());
+  REQUIRE(c.defect != nullptr);
+  CHECK(c.defect->id == "normal-outside-float-range");
+  CHECK(c.defect_by_signature);
+  CHECK(c.defect->variations.empty());
+  CHECK_THAT(c.reason, !Catch::Contains("with variation"));
+}
+
+TEST_CASE("GL-undefined vertex values are left to the float mode, which matches them bit for bit",
+          "[conformance][defects]") {
+  // A light exactly at a vertex: both references give NaN, the float mode too; the spec mode's
+  // documented value is finite and is not compared.
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "degenerate_light_at_vertex.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::Pass);
+    CHECK(c.spec_diff.undefined_by_gl > 0);
+    CHECK(c.float_diff.pass());
+    CHECK(c.float_diff.stats[fc::kR].max_ulps == 0.0);
+    CHECK_THAT(c.reason, Catch::Contains("GL leaves undefined"));
+  }
+}

@@ -264,6 +264,7 @@ DerivedLighting<Scalar<A>> derive(const LightingState& s, const ModelviewForLigh
   d.isa = batch.isa;
   d.gallivm = batch.gallivm;
   d.gallivm_fused = batch.gallivm_fused;
+  d.gallivm_nan = batch.gallivm_nan;
   d.material = s.material;
   d.color_material = s.color_material;
   d.eye_from_object = mv.eye_from_object;

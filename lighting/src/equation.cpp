@@ -3,6 +3,7 @@
 #include "fixedlight/lighting/equation.h"
 
 #include <cmath>
+#include <limits>
 #if defined(__SSE__) || defined(__x86_64__)
 #include <immintrin.h>
 #endif
@@ -122,7 +123,7 @@ void light_vertex_float(const DerivedLighting<float>& d, std::span<const Materia
   const LightingKey& key = d.key;
   const bool two = key.two_side;
   const bool separate = key.separate_specular;
-  const mesa::ProgramOps ops{d.gallivm, d.gallivm_fused};
+  const mesa::ProgramOps ops{d.gallivm, d.gallivm_fused, d.gallivm_nan};
   const uint32_t dev = d.deviations;  // peer deviations: 0 in every normal run
   const bool approx = (dev & kDevApproximateReciprocals) != 0;
   auto rsq = [&](float x) { return approx ? approx_rsq(x) : mesa::rsq(x); };
@@ -379,8 +380,12 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
       lt.distance = INFINITY;
     }
     if (!L.key.directional) {
-      lt.attenuation = 1.0 / (L.attenuation.x + L.attenuation.y * lt.distance +
-                              L.attenuation.z * lt.distance * lt.distance);
+      // At its own position (d = 0) with no constant coefficient the light is unboundedly bright:
+      // the spec mode takes the largest double rather than 1/0, so that terms with a zero factor
+      // stay 0 (inf x 0 would be NaN) and the others saturate.
+      const double denominator = L.attenuation.x + L.attenuation.y * lt.distance +
+                                 L.attenuation.z * lt.distance * lt.distance;
+      lt.attenuation = denominator > 0.0 ? 1.0 / denominator : std::numeric_limits<double>::max();
     }
     if (L.key.spot) {
       const double c = dot(-vp, L.spot_direction);  // P_pli V . s_dli

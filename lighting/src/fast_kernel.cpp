@@ -64,7 +64,7 @@ KernelIsa isa_for(const DerivedLighting<float>& d) {
 
 bool covers(const DerivedLighting<float>& d) {
   return isa_for(d) != KernelIsa::None && d.key.lighting && d.key.per_vertex_material == 0 &&
-         d.key.color_material == 0 && d.variations == 0 && d.deviations == 0;
+         d.key.color_material == 0 && d.variations == 0 && d.deviations == 0 && (d.gallivm || !d.gallivm_nan);
 }
 
 // The vertex layout the quad loads and stores assume.
@@ -105,6 +105,7 @@ inline M cmp_lt(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_LT_OQ); }
 inline M cmp_le(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_LE_OQ); }
 inline M cmp_eq(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_EQ_OQ); }
 inline M cmp_neq_unordered(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_NEQ_UQ); }
+inline M cmp_eq_unordered(V a, V b) { return _mm256_cmp_ps(a, b, _CMP_EQ_UQ); }
 inline bool any(M m) { return _mm256_movemask_ps(m) != 0; }
 inline V load(const float* p) { return _mm256_load_ps(p); }
 inline void store(float* p, V a) { _mm256_store_ps(p, a); }
@@ -178,6 +179,7 @@ inline M cmp_lt(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ); }
 inline M cmp_le(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_LE_OQ); }
 inline M cmp_eq(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_EQ_OQ); }
 inline M cmp_neq_unordered(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_NEQ_UQ); }
+inline M cmp_eq_unordered(V a, V b) { return _mm512_cmp_ps_mask(a, b, _CMP_EQ_UQ); }
 inline bool any(M m) { return m != 0; }
 inline V load(const float* p) { return _mm512_load_ps(p); }
 inline void store(float* p, V a) { _mm512_store_ps(p, a); }

@@ -16,10 +16,12 @@ struct V3 {
   V x, y, z;
 };
 
-inline V vmax(V a, V b) { return select(cmp_gt(a, b), a, b); }  // mesa::max: a > b ? a : b
-inline V vmin(V a, V b) { return select(cmp_lt(a, b), a, b); }  // mesa::min: a < b ? a : b
+// mesa::max and mesa::min: one NaN operand gives the other, else a > b ? a : b (a < b ? a : b).
+inline M is_nan(V a) { return cmp_neq_unordered(a, a); }
+inline V vmax(V a, V b) { return select(is_nan(a), b, select(is_nan(b), a, select(cmp_gt(a, b), a, b))); }
+inline V vmin(V a, V b) { return select(is_nan(a), b, select(is_nan(b), a, select(cmp_lt(a, b), a, b))); }
 inline V mad(V a, V b, V c) { return add(mul(a, b), c); }         // mesa::mad, unfused
-inline V rsq(V x) { return div(splat(1.0f), sqrt(x)); }
+inline V rsq(V x) { return div(splat(1.0f), sqrt(fabs(x))); }  // mesa::rsq: RSQ of |x|
 inline V rcp(V x) { return div(splat(1.0f), x); }
 inline V3 splat3(const Vec3f& v) { return {splat(v.x), splat(v.y), splat(v.z)}; }
 inline V3 add3(const V3& a, const V3& b) { return {add(a.x, b.x), add(a.y, b.y), add(a.z, b.z)}; }
@@ -80,7 +82,7 @@ template <bool kGallivm>
 inline V pow(V x, V y, bool fused) {
   if constexpr (kGallivm) {
     const V r = lp_exp2(mul(lp_log2(x, fused), y), fused);
-    return select(cmp_eq(x, splat(0.0f)), splat(0.0f), r);
+    return select(cmp_eq_unordered(x, splat(0.0f)), splat(0.0f), r);  // 0 or NaN base: 0
   } else {
     alignas(64) float xs[kLanes], ys[kLanes];
     store(xs, x);
@@ -115,11 +117,11 @@ inline void light_face(const V (&dots)[4], bool has_att, V att, const Vec4f& amb
       lit = {vmax(zero, dots[0]), vmax(zero, dots[1]), select(cmp_lt(zero, dots[2]), one, zero)};
     }
   } else {
-    // LIT: (1, max(x, 0), x > 0 ? pow(max(y, 0), clamp(w, -128, 128)) : 0, 1)
+    // LIT: (1, max(x, 0), 0 >= x ? 0 : pow(max(y, 0), clamp(w, -128, 128)), 1)
     const V y = vmax(dots[1], zero);
     const V w = vmax(vmin(dots[3], splat(128.0f)), splat(-128.0f));
     const V p = pow<kGallivm>(y, w, fused);
-    lit = {one, vmax(dots[0], zero), select(cmp_gt(dots[0], zero), p, zero)};
+    lit = {one, vmax(dots[0], zero), select(cmp_ge(zero, dots[0]), zero, p)};
   }
   if (has_att) {
     lit = {mul(lit.x, att), mul(lit.y, att), mul(lit.z, att)};

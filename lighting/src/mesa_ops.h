@@ -12,13 +12,21 @@
 
 namespace fl::lighting::mesa {
 
-inline float rsq(float x) { return 1.0f / std::sqrt(x); }  // micro_rsq
+// prog_to_nir gives RSQ the absolute value of its source (nir_frsq(nir_fabs(x))); both drivers
+// then compute 1/sqrt exactly (tgsi_exec micro_rsq; gallivm lp_build_rsqrt, whose rsqrtps path is
+// disabled), so 0 gives +inf and NaN stays NaN.
+inline float rsq(float x) { return 1.0f / std::sqrt(std::fabs(x)); }
 inline float rcp(float x) { return 1.0f / x; }              // micro_rcp
 inline float pow(float x, float y) { return std::pow(x, y); }  // micro_pow: powf
 inline float mad(float a, float b, float c) { return a * b + c; }  // micro_mad, unfused
-inline float max(float a, float b) { return a > b ? a : b; }  // micro_max
-inline float min(float a, float b) { return a < b ? a : b; }  // micro_min
-inline float slt(float a, float b) { return a < b ? 1.0f : 0.0f; }  // micro_slt
+// MAX and MIN with one NaN operand give the other on both drivers: tgsi_exec's micro_max/min are
+// fmaxf/fminf; gallivm's fmax/fmin are maxps/minps with the constant second (NaN returns it) or,
+// between two computed values, a NaN check on the second (lp_bld_nir.c, GALLIVM_NAN_RETURN_OTHER).
+// Between two numbers the choice is maxps's: a > b ? a : b (which zero of a +-0 tie is kept is
+// not compared: feedback treats +0 and -0 as equal).
+inline float max(float a, float b) { return std::isnan(a) ? b : std::isnan(b) ? a : (a > b ? a : b); }
+inline float min(float a, float b) { return std::isnan(a) ? b : std::isnan(b) ? a : (a < b ? a : b); }
+inline float slt(float a, float b) { return a < b ? 1.0f : 0.0f; }  // micro_slt; NaN compares false
 
 // ---- llvmpipe (gallivm) ---------------------------------------------------------------------
 // The same program JIT-compiled by gallivm differs in two ways (measured bit-exact against
@@ -66,31 +74,43 @@ inline float lp_exp2(float x, bool fused) {
   return scale * lp_mad(odd, f, even, fused);
 }
 
-// lp_build_pow: 0 for a zero base (also 0^0), else exp2(log2(x) * y).
-inline float lp_pow(float x, float y, bool fused) { return x == 0.0f ? 0.0f : lp_exp2(lp_log2(x, fused) * y, fused); }
+// lp_build_pow: 0 where the base compares equal to 0 (an unordered compare, so a NaN base too,
+// and 0^0), else exp2(log2(x) * y).
+inline float lp_pow(float x, float y, bool fused) {
+  return (x == 0.0f || std::isnan(x)) ? 0.0f : lp_exp2(lp_log2(x, fused) * y, fused);
+}
 
 // The operations of one execution of the program: tgsi_exec's (softpipe) or gallivm's (llvmpipe).
 struct ProgramOps {
   bool gallivm = false;
   bool fused = true;  // gallivm only: whether its polynomials use FMA (the CPU has it)
+  bool gallivm_nan = false;  // tgsi's order with gallivm's pow at NaN and infinity (BatchTraits)
   float dot(const Vec3f& a, const Vec3f& b) const {
     if (!gallivm) return a.x * b.x + a.y * b.y + a.z * b.z;  // DP3: x, y, z
     return a.z * b.z + a.y * b.y + a.x * b.x;                // scalarised: z, y, x
   }
-  float pow(float x, float y) const { return gallivm ? lp_pow(x, y, fused) : std::pow(x, y); }
+  float pow(float x, float y) const {
+    if (gallivm) return lp_pow(x, y, fused);
+    // lp_build_pow's select gives 0 for a NaN base; exp2(log2(inf) * 0) is exp2(NaN), NaN. powf
+    // gives NaN and 1 there (C99 Annex F).
+    if (gallivm_nan && std::isnan(x)) return 0.0f;
+    if (gallivm_nan && std::isinf(x) && x > 0.0f && y == 0.0f) return NAN;
+    return std::pow(x, y);
+  }
   Vec3f normalize(const Vec3f& v) const {  // DP3, RSQ, MUL
     const float r = rsq(dot(v, v));
     return {v.x * r, v.y * r, v.z * r};
   }
 };
 
-// LIT: (1, max(x, 0), x > 0 ? pow(max(y, 0), clamp(w, -128, 128)) : 0, 1).
+// LIT as prog_to_nir writes it (ptn_lit): (1, max(x, 0), 0 >= x ? 0 : pow(max(y, 0), clamp(w,
+// -128, 128)), 1). The gate is bcsel(fge(0, x), 0, pow), so a NaN x takes the power.
 // `zero_base_is_zero` gives llvmpipe's pow (lp_build_pow: 0 for a zero base, even 0^0).
 inline Vec4f lit(const Vec4f& s, const ProgramOps& ops, bool zero_base_is_zero = false) {
   const float y = max(s.y, 0.0f);
   const float w = max(min(s.w, 128.0f), -128.0f);
   const float p = (zero_base_is_zero && y == 0.0f) ? 0.0f : ops.pow(y, w);
-  return {1.0f, max(s.x, 0.0f), s.x > 0.0f ? p : 0.0f, 1.0f};
+  return {1.0f, max(s.x, 0.0f), 0.0f >= s.x ? 0.0f : p, 1.0f};
 }
 
 // NORMALIZE_3FV: scale by 1/sqrtf(len^2) unless the length is 0.

@@ -62,10 +62,15 @@ Vec4<T> window_from_clip(const Vec4<T>& clip, const ViewportTransform<T>& vp, bo
 
 namespace {
 
+// GL 2.1 2.14.6 clamps each vertex colour component to [0, 1]; GL leaves NaN undefined. The
+// rasterizer reproduces llvmpipe, whose draw JIT clamps COLOR/BCOLOR outputs with lp_build_clamp
+// (draw_llvm.c do_clamp_vertex_color): min(x, 1) first, then max(., 0), each x86's minps/maxps,
+// which return the second operand when either is NaN. So NaN becomes 1 (softpipe's SATURATE
+// would give 0), -0 becomes +0, and every other value is clamped as usual.
 template <class T>
 T saturate(T x) {
-  // util/macros.h SATURATE: x > 0 ? (x > 1 ? 1 : x) : 0, so NaN and -0 become +0.
-  return x > T(0) ? (x > T(1) ? T(1) : x) : T(0);
+  const T below_one = x < T(1) ? x : T(1);        // minps(x, 1)
+  return below_one > T(0) ? below_one : T(0);     // maxps(., 0)
 }
 
 template <class T>
@@ -78,7 +83,8 @@ Vec4<T> saturate4(const Vec4<T>& c) {
 using Floats16 = float __attribute__((vector_size(64)));
 [[gnu::always_inline]] inline void saturate16(Floats16& x) {
   const Floats16 zero = {}, one = zero + 1.0f;
-  x = x > zero ? (x > one ? one : x) : zero;
+  x = x < one ? x : one;
+  x = x > zero ? x : zero;
 }
 
 template <class T>

@@ -911,6 +911,7 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   traits.threads = lighting_threads_;
   traits.gallivm = llvmpipe_program_;
   traits.gallivm_fused = cpu_has_fma();
+  traits.gallivm_nan = llvmpipe_nan_;
   const bool color_varies = processing_immediate_ ? vbo_color_in_format_ : color_array_.enabled;
   traits.color_material_from_state = (variations_ & lighting::kMesaVboTemplateReapplied) && !color_varies;
   const auto derived = lighting::derive<A>(lighting_, mv, traits);

@@ -89,6 +89,13 @@ struct SceneComparison {
   // The defect was recognised by its behaviour (its variation makes the engine match), not
   // because the scene is listed for it.
   bool defect_by_behaviour = false;
+  // ... and by its signature: a registered condition of the vertices (lighting::SpecCondition)
+  // that explains every spec-mode vertex outside tolerance, where the float mode matches.
+  bool defect_by_signature = false;
+  // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
+  // bits), and whether every one of them has one.
+  uint32_t spec_conditions = 0;
+  bool spec_conditions_cover = false;
   std::vector<Attribution> attributions;     // the float mode's worst vertices, split into terms
   // The GL lighting state the scene's draws ran with (with CompareOptions::attribute): each
   // distinct lighting key and how many draws used it, and the full state of the last lit draw.

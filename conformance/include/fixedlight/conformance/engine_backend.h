@@ -47,6 +47,7 @@ struct EngineOptions {
   uint32_t stream_batches = 32;
   unsigned lighting_threads = 0;  // its threads (0: one per core)
   bool llvmpipe_program = false;  // float mode: lighting as llvmpipe's JIT evaluates it
+  bool llvmpipe_nan = false;      // float mode: softpipe's order, llvmpipe's NaN and infinity answers
   // Model the reference's feedback pass: its glPassThrough markers before every draw flush vbo
   // (FLUSH_VERTICES), which the render pass does not have. Off for runs whose pixels are compared.
   bool feedback_pass_vbo = false;

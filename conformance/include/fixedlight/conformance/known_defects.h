@@ -26,6 +26,9 @@ struct KnownDefect {
   };
   std::map<std::string, Variation> variations;  // by driver name
   std::string unreproducible;                   // why no variation exists, when none does
+  // A condition of the vertices that identifies the defect on any scene where no variation can
+  // (lighting::SpecCondition bit, 0 for none): used when only the spec mode differs.
+  uint32_t signature = 0;
   const Variation* variation_for(const std::string& driver) const;
 };
 

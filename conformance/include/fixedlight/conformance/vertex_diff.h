@@ -52,6 +52,17 @@ struct VertexDiff {
   static constexpr std::size_t kWorstVertices = 5;
   std::vector<VertexPair> worst_colors;
   uint64_t out_of_tolerance = 0; // vertices outside the tolerance policy
+  // Each of them: its draw, its stream index (-1: made by clipping), and whether only its colour
+  // is outside (its window position within).
+  struct Outside {
+    uint32_t draw = 0;
+    int64_t stream_index = -1;
+    bool colour_only = false;
+  };
+  std::vector<Outside> outside;
+  // Of the spec mode's vertices outside tolerance, those whose value GL leaves undefined
+  // (lighting::kUndefinedDirection): counted here and taken out of out_of_tolerance by compare.
+  uint64_t undefined_by_gl = 0;
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }
 };

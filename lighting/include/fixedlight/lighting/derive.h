@@ -130,6 +130,7 @@ struct DerivedLighting {
   KernelIsa isa = KernelIsa::Best;
   bool gallivm = false;     // see BatchTraits
   bool gallivm_fused = true;
+  bool gallivm_nan = false;
   std::array<DerivedLight<T>, kMaxLights> lights{};  // the enabled ones, ascending, first key.enabled_lights
   std::array<Vec4<T>, 2> scene_color{};   // emission + model ambient * material ambient; w = diffuse alpha
   Vec4<T> model_ambient{};
@@ -156,6 +157,10 @@ struct BatchTraits {
   // lp_build_pow) instead of as softpipe's tgsi_exec does; `gallivm_fused`: with FMA.
   bool gallivm = false;
   bool gallivm_fused = true;
+  // The float mode's program in softpipe's order but with llvmpipe's answers where an operation
+  // meets NaN or infinity (lp_build_pow: a NaN base gives 0, inf^0 gives NaN): the float mode run
+  // against llvmpipe, so that degenerate input stays bit-identical (implied by `gallivm`).
+  bool gallivm_nan = false;
   // Variation kMesaVboTemplateReapplied: the batch has no per-vertex colour (no colour array, no
   // colour in vbo's vertex format), so Mesa's program reads the tracked properties from the
   // material state (ffvertex_prog.c get_material), which its vbo may have left stale.

@@ -83,6 +83,10 @@ T length(const Vec3<T>& a) {
 // the squares neither overflow (components above ~1e154) nor underflow (below ~1e-154), and the
 // results are the plain formulas' (sqrt(a.a) and a * (1 / sqrt(a.a))) to the last bit wherever
 // those stay finite and normal. One scaling and one square root serve both.
+// GL leaves the direction of the zero vector undefined; the spec mode defines it as the zero
+// vector (as Mesa's CPU-side NORMALIZE_3FV leaves it), so that a zero normal under GL_NORMALIZE,
+// a light exactly at the vertex or a zero half vector give no diffuse or specular term (their dot
+// products are 0) instead of NaN.
 struct Normalised {
   double length;
   Vec3<double> unit;
@@ -93,6 +97,7 @@ inline Normalised normalised(const Vec3<double>& a) {
   if (m > 0.0 && std::isfinite(m)) std::frexp(m, &e);
   const Vec3<double> s{std::ldexp(a.x, -e), std::ldexp(a.y, -e), std::ldexp(a.z, -e)};
   const double root = std::sqrt(dot(s, s));
+  if (root == 0.0) return {0.0, {0.0, 0.0, 0.0}};
   const double r = 1.0 / root;
   return {std::ldexp(root, e), {s.x * r, s.y * r, s.z * r}};
 }

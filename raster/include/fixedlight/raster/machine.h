@@ -144,6 +144,8 @@ class Machine {
   }
   // Float mode: run the lighting program as llvmpipe's JIT does (see lighting::BatchTraits).
   void set_llvmpipe_program(bool on) { llvmpipe_program_ = on; }
+  // Float mode: softpipe's program order with llvmpipe's answers at NaN and infinity.
+  void set_llvmpipe_nan(bool on) { llvmpipe_nan_ = on; }
 
   // ---- capabilities and raster state
   GLError enable(uint32_t cap, bool on);
@@ -300,6 +302,7 @@ class Machine {
                         int lowest, int highest, std::optional<ProcessedDraw<A>>* out);
   unsigned lighting_threads_ = 0;
   bool llvmpipe_program_ = false;
+  bool llvmpipe_nan_ = false;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;
 };

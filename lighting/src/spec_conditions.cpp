@@ -1,0 +1,95 @@
+#include "fixedlight/lighting/spec_conditions.h"
+
+#include <cfloat>
+#include <cmath>
+
+#include "fixedlight/lighting/vecmath.h"
+
+namespace fl::lighting {
+
+namespace {
+
+bool is_zero(const Vec3d& v) { return v.x == 0.0 && v.y == 0.0 && v.z == 0.0; }
+
+// dot(a, a) without overflow or underflow: the squared length as a power of two and a mantissa
+// would be exact, but comparing with float's limits only needs the length in double's range.
+double squared_length(const Vec3d& v) {
+  const double len = normalised(v).length;
+  return len * len;  // finite for any vector whose components are floats
+}
+
+}  // namespace
+
+uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const MaterialPair>, const LightingInput<double>& v) {
+  const LightingKey& key = d.key;
+  if (!key.lighting) return 0;
+  uint32_t c = 0;
+  // The eye-space normal as the spec mode computes it (vertex_terms, GL 2.1 2.11.3).
+  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
+  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
+  if (key.normalize) {
+    if (is_zero(n)) {
+      c |= kUndefinedDirection;
+    } else {
+      const double n2 = squared_length(n);
+      if (n2 < double(FLT_MIN) || n2 > double(FLT_MAX)) c |= kNormalOutsideFloatRange;
+    }
+  }
+  const Vec4d V = transform_point(d.eye_from_object, v.position);
+  const bool v_finite = V.w != 0.0;
+  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
+  for (int li = 0; li < key.enabled_lights; ++li) {
+    const DerivedLight<double>& L = d.lights[li];
+    if (L.key.spot && is_zero(L.spot_direction)) c |= kUndefinedDirection;  // a zero spot direction
+    Vec3d vp = L.direction;
+    if (!L.key.directional && v_finite) {
+      const Vec3d diff = L.position.xyz() - v3;
+      if (is_zero(diff)) {
+        c |= kUndefinedDirection;
+        continue;
+      }
+      if (squared_length(diff) > double(FLT_MAX)) c |= kLightDistanceOverflows;
+      vp = normalised(diff).unit;
+    } else if (!L.key.directional) {
+      vp = normalised(-V.xyz()).unit;
+    }
+    // The half vector matters only where the specular term is lit (n.VP > 0).
+    if (!key.shininess_zero && dot(n, vp) > 0.0) {
+      const Vec3d ve = key.local_viewer ? (v_finite ? normalised(-v3).unit : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+      if (is_zero(vp + ve)) c |= kUndefinedDirection;
+    }
+  }
+  return c;
+}
+
+std::string spec_condition_name(SpecCondition c) {
+  switch (c) {
+    case kUndefinedDirection: return "undefined-direction";
+    case kNormalOutsideFloatRange: return "normal-outside-float-range";
+    case kLightDistanceOverflows: return "light-distance-overflows";
+  }
+  return "?";
+}
+
+SpecCondition spec_condition_from_name(const std::string& name) {
+  for (SpecCondition c : {kUndefinedDirection, kNormalOutsideFloatRange, kLightDistanceOverflows})
+    if (spec_condition_name(c) == name) return c;
+  return SpecCondition(0);
+}
+
+std::string describe_spec_conditions(uint32_t conditions) {
+  std::string out;
+  auto add = [&](uint32_t bit, const char* text) {
+    if (!(conditions & bit)) return;
+    if (!out.empty()) out += "; ";
+    out += text;
+  };
+  add(kUndefinedDirection,
+      "GL leaves the value undefined (the direction of a zero vector: a light at the vertex, a zero normal under "
+      "GL_NORMALIZE or a zero half vector)");
+  add(kNormalOutsideFloatRange, "the normal's squared length is outside float's range (GL_NORMALIZE)");
+  add(kLightDistanceOverflows, "a positional light is farther than float's range allows (|VP|^2 > FLT_MAX)");
+  return out;
+}
+
+}  // namespace fl::lighting
