@@ -1,8 +1,17 @@
+# The random scene generator and differential runner (fixedlight random; tools/tests).
+add_library(fl_tools STATIC differential.cpp)
+target_include_directories(fl_tools PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(fl_tools PUBLIC fl_conformance fmt::fmt)
+
 add_executable(fixedlight fixedlight.cpp)
-target_link_libraries(fixedlight PRIVATE fl_conformance CLI11::CLI11 fmt::fmt)
+target_link_libraries(fixedlight PRIVATE fl_tools fl_conformance CLI11::CLI11 fmt::fmt)
 add_dependencies(fixedlight fl-record)
 
 # The README's examples of the three ways in (a scene, a program, a trace), run as written.
 add_test(NAME "readme: the three ways in"
          COMMAND ${CMAKE_SOURCE_DIR}/tools/readme-examples.sh ${CMAKE_BINARY_DIR})
 set_tests_properties("readme: the three ways in" PROPERTIES LABELS conformance TIMEOUT 600)
+
+file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
+fl_add_tests(tools_tests fl_tools ${tools_tests})
+

@@ -11,6 +11,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <optional>
 
 #include <malloc.h>
@@ -28,6 +29,7 @@
 #include "fixedlight/scenes/parser.h"
 #include "fixedlight/scenes/record.h"
 #include "fixedlight/scenes/trace_import.h"
+#include "differential.h"
 
 namespace fc = fl::conformance;
 
@@ -451,6 +453,54 @@ int run_stress(const StressArgs& a) {
   return r.ok() ? kExitOk : kExitFail;
 }
 
+struct RandomArgs {
+  std::string seeds = "1-100";
+  std::string driver = "both";
+  std::string out;
+  bool no_minimise = false;
+};
+
+// fixedlight random: generated scenes through both drivers; failures cut down and written.
+int run_random(const RandomArgs& a) {
+  fl::tools::DifferentialOptions o;
+  unsigned long long first = 0, last = 0;
+  char tail = 0;
+  if (std::sscanf(a.seeds.c_str(), "%llu-%llu%c", &first, &last, &tail) == 2 && first >= 1 && first <= last) {
+  } else if (std::sscanf(a.seeds.c_str(), "%llu%c", &first, &tail) == 1 && first >= 1) {
+    last = first;
+  } else {
+    std::cerr << "fixedlight random: --seeds " << a.seeds << ": expected N or A-B with 1 <= A <= B\n";
+    return kExitBadInput;
+  }
+  o.first_seed = first;
+  o.last_seed = last;
+  if (a.driver == "llvmpipe") o.drivers = {fc::Driver::Llvmpipe};
+  else if (a.driver == "softpipe") o.drivers = {fc::Driver::Softpipe};
+  o.minimise = !a.no_minimise;
+  o.out_dir = a.out;
+  const auto summary = fl::tools::run_differential(o, [](const fl::tools::DifferentialCase& c) {
+    if (c.verdict != fc::Verdict::Fail && c.verdict != fc::Verdict::Error) return;
+    std::cout << fmt::format("seed {} ({}): {}: {}\n", c.seed, fc::driver_name(c.driver), fc::verdict_name(c.verdict),
+                             c.reason);
+    if (!c.written.empty())
+      std::cout << fmt::format("  reproducer ({} lines): {}\n", c.reproducer_statements, c.written.string());
+  });
+  std::size_t bad = 0;
+  for (const auto& [name, per] : {std::pair{"llvmpipe", summary.llvmpipe}, std::pair{"softpipe", summary.softpipe}}) {
+    if (!per.scenes) continue;
+    std::cout << fmt::format("{}: {} scenes, {} pass, {} known reference defects, {} fail, {} errors: {:.1f}% clean\n",
+                             name, per.scenes, per.pass, per.known, per.fail, per.error,
+                             100.0 * double(per.pass + per.known) / double(per.scenes));
+    bad += per.fail + per.error;
+  }
+  std::map<std::string, std::size_t> defects;  // which known defects the scenes met, and how often
+  for (const auto& c : summary.cases)
+    if (c.verdict == fc::Verdict::KnownDefect) ++defects[c.defect];
+  for (const auto& [id, n] : defects) std::cout << fmt::format("  known reference defect {}: {} comparisons\n", id, n);
+  std::cout << fmt::format("{:.1f} s\n", summary.seconds);
+  return bad ? kExitFail : kExitOk;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -562,6 +612,15 @@ int main(int argc, char** argv) {
   stress->add_option("--json", stress_args.json, "Write the figures and failures as JSON to this file");
   stress->add_option("--out", stress_args.out, "Write each failing case as a scene file into this folder");
 
+  RandomArgs random_args;
+  CLI::App* random = app.add_subcommand(
+      "random", "Generate ordinary random scenes (seeded), compare each on both drivers, cut every failure down to a short reproducer");
+  random->add_option("--seeds", random_args.seeds, "Seeds, N or A-B (default 1-100): the same seed gives the same scene");
+  random->add_option("--driver", random_args.driver, "llvmpipe, softpipe or both (default)")
+      ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
+  random->add_option("--out", random_args.out, "Write each failure's cut-down scene into this folder");
+  random->add_flag("--no-minimise", random_args.no_minimise, "Keep failing scenes whole");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -576,5 +635,6 @@ int main(int argc, char** argv) {
   if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
   if (bench->parsed()) return run_bench(bench_args);
   if (stress->parsed()) return run_stress(stress_args);
+  if (random->parsed()) return run_random(random_args);
   return kExitBadInput;
 }
