@@ -91,59 +91,109 @@ void mark_not_comparable(std::vector<PixelDiff>& pixels, const std::vector<Scene
     if (nc.frame < static_cast<int>(pixels.size())) pixels[nc.frame].not_comparable = nc.uses;
 }
 
+// The spec-mode draws with their lighting inputs, for lighting::spec_conditions: the spec run's
+// own where it kept them, else a second spec run that keeps them (made once, when first needed).
+class DrawInputs {
+ public:
+  DrawInputs(const scenes::Scene& scene, const EngineOptions& spec_options, const EngineRun<Arithmetic::Spec>& spec_run)
+      : scene_(scene), options_(spec_options), run_(spec_run) {}
+
+  // The conditions of each listed vertex (draw marker, stream index), 0 where it is not found.
+  std::vector<uint32_t> conditions(const std::vector<VertexDiff::Outside>& outside) {
+    const auto& draws = get();
+    // Where each needed stream index was lit: the draw of the vertex's own marker where it is in
+    // several (a vertex array's element drawn twice), else the first.
+    std::unordered_map<int64_t, uint32_t> wanted_draw;
+    for (const VertexDiff::Outside& o : outside)
+      if (o.stream_index >= 0) wanted_draw.emplace(o.stream_index, o.draw);
+    std::unordered_map<int64_t, std::pair<const raster::ProcessedDraw<Arithmetic::Spec>*, std::size_t>> where;
+    for (const auto& d : draws) {
+      if (!d.lighting_inputs) continue;
+      for (std::size_t i = 0; i < d.stream_index.size(); ++i) {
+        const auto w = wanted_draw.find(static_cast<int64_t>(d.stream_index[i]));
+        if (w == wanted_draw.end()) continue;
+        auto [it, fresh] = where.try_emplace(w->first, &d, i);
+        if (!fresh && d.draw_index == w->second) it->second = {&d, i};
+      }
+    }
+    std::vector<uint32_t> out;
+    out.reserve(outside.size());
+    for (const VertexDiff::Outside& o : outside) {
+      const auto it = where.find(o.stream_index);
+      uint32_t cond = 0;
+      if (it != where.end()) {
+        const raster::DrawLightingInputs<Arithmetic::Spec>& in = *it->second.first->lighting_inputs;
+        cond = lighting::spec_conditions(in.derived, in.materials, in.vertices[it->second.second]);
+      } else if (o.stream_index < 0) {
+        // A vertex made by clipping: only its draw's conditions (a per-vertex one cannot be known).
+        for (const auto& d : draws) {
+          if (d.draw_index != o.draw || !d.lighting_inputs || d.lighting_inputs->vertices.empty()) continue;
+          const raster::DrawLightingInputs<Arithmetic::Spec>& in = *d.lighting_inputs;
+          cond = lighting::spec_conditions(in.derived, in.materials, in.vertices.front()) &
+                 lighting::kTwoSidedPerVertexBackMaterial;
+          break;
+        }
+      }
+      out.push_back(cond);
+    }
+    return out;
+  }
+
+ private:
+  const std::vector<raster::ProcessedDraw<Arithmetic::Spec>>& get() {
+    const bool has_inputs = !run_.draws.empty() && std::all_of(run_.draws.begin(), run_.draws.end(),
+                                                               [](const auto& d) { return d.lighting_inputs != nullptr; });
+    if (has_inputs) return run_.draws;
+    if (!kept_) {
+      EngineOptions with = options_;
+      with.keep_draws = true;
+      with.keep_lighting_inputs = true;
+      kept_ = run_engine<Arithmetic::Spec>(scene_, with);
+    }
+    return kept_->draws;
+  }
+
+  const scenes::Scene& scene_;
+  const EngineOptions& options_;
+  const EngineRun<Arithmetic::Spec>& run_;
+  std::optional<EngineRun<Arithmetic::Spec>> kept_;
+};
+
 // The spec mode's vertices outside tolerance, classified by lighting::spec_conditions: those whose
 // value GL leaves undefined are taken out of the count (the float mode still compares them bit for
-// bit), and the conditions of the rest are recorded for recognition by signature. `spec_run` is
-// the spec mode's run; without kept lighting inputs it is repeated with them.
-void classify_spec_outside(SceneComparison& c, const scenes::Scene& scene, const EngineOptions& spec_options,
-                           const EngineRun<Arithmetic::Spec>& spec_run) {
-  const std::vector<raster::ProcessedDraw<Arithmetic::Spec>>* draws = &spec_run.draws;
-  std::optional<EngineRun<Arithmetic::Spec>> kept;
-  const bool has_inputs = !spec_run.draws.empty() && std::all_of(spec_run.draws.begin(), spec_run.draws.end(),
-                                                                 [](const auto& d) { return d.lighting_inputs != nullptr; });
-  if (!has_inputs) {
-    EngineOptions with = spec_options;
-    with.keep_draws = true;
-    with.keep_lighting_inputs = true;
-    kept = run_engine<Arithmetic::Spec>(scene, with);
-    draws = &kept->draws;
-  }
-  // Where each needed stream index was lit: the draw of the vertex's own marker where it is in
-  // several (a vertex array's element drawn twice), else the first.
-  std::unordered_map<int64_t, std::pair<const raster::ProcessedDraw<Arithmetic::Spec>*, std::size_t>> where;
-  std::unordered_map<int64_t, uint32_t> wanted_draw;
-  for (const VertexDiff::Outside& o : c.spec_diff.outside)
-    if (o.stream_index >= 0) wanted_draw.emplace(o.stream_index, o.draw);
-  for (const auto& d : *draws) {
-    if (!d.lighting_inputs) continue;
-    for (std::size_t i = 0; i < d.stream_index.size(); ++i) {
-      const auto w = wanted_draw.find(static_cast<int64_t>(d.stream_index[i]));
-      if (w == wanted_draw.end()) continue;
-      auto [it, fresh] = where.try_emplace(w->first, &d, i);
-      if (!fresh && d.draw_index == w->second) it->second = {&d, i};
-    }
-  }
+// bit), and the range conditions of the rest are recorded for recognition by signature.
+void classify_spec_outside(SceneComparison& c, DrawInputs& inputs) {
+  const std::vector<uint32_t> conds = inputs.conditions(c.spec_diff.outside);
+  constexpr uint32_t kRange = lighting::kNormalOutsideFloatRange | lighting::kLightDistanceOverflows;
   uint64_t undefined = 0;
   bool cover = true;
   uint32_t conditions = 0;
-  for (const VertexDiff::Outside& o : c.spec_diff.outside) {
-    uint32_t cond = 0;
-    const auto it = o.colour_only ? where.find(o.stream_index) : where.end();
-    if (it != where.end()) {
-      const raster::DrawLightingInputs<Arithmetic::Spec>& in = *it->second.first->lighting_inputs;
-      cond = lighting::spec_conditions(in.derived, in.materials, in.vertices[it->second.second]);
-    }
+  for (std::size_t k = 0; k < conds.size(); ++k) {
+    const uint32_t cond = c.spec_diff.outside[k].colour_only ? conds[k] : 0;
     if (cond & lighting::kUndefinedDirection) {
       ++undefined;
       continue;
     }
-    cover = cover && cond != 0;
-    conditions |= cond;
+    cover = cover && (cond & kRange) != 0;
+    conditions |= cond & kRange;
   }
   c.spec_diff.undefined_by_gl = undefined;
   c.spec_diff.out_of_tolerance -= undefined;
   c.spec_conditions = conditions;
   c.spec_conditions_cover = cover && c.spec_diff.out_of_tolerance > 0;
+}
+
+// Whether every float-mode vertex outside tolerance has the pattern of two-sided-back-material-x-only:
+// a two-sided draw with a per-vertex back material, the position and red channel right, the other
+// channels wrong.
+bool float_outside_is_back_x_only(const SceneComparison& c, DrawInputs& inputs) {
+  if (c.float_diff.outside.empty() || !c.float_diff.structure_ok) return false;
+  const std::vector<uint32_t> conds = inputs.conditions(c.float_diff.outside);
+  for (std::size_t k = 0; k < conds.size(); ++k) {
+    const VertexDiff::Outside& o = c.float_diff.outside[k];
+    if (!o.colour_only || !o.red_within || !(conds[k] & lighting::kTwoSidedPerVertexBackMaterial)) return false;
+  }
+  return true;
 }
 
 }  // namespace
@@ -252,7 +302,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto compared = [&](const auto& items) { return without_draws(items, excluded_draws); };
   c.float_diff = diff_vertices(Arithmetic::Float, options.driver, compared(fl32.feedback), compared(ref.feedback));
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, compared(fl64.feedback), compared(ref.feedback));
-  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance) classify_spec_outside(c, scene, so, fl64);
+  DrawInputs draw_inputs(scene, so, fl64);
+  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance) classify_spec_outside(c, draw_inputs);
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
     for (const auto& d : fl64.draws) {
@@ -360,19 +411,31 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     }
     return nullptr;
   };
-  // The registered defect whose signature the spec mode's vertices outside tolerance meet, when
-  // they are the only difference: every condition found must belong to a defect for this driver.
+  // The registered defect with a signature: where only the spec mode differs, every condition
+  // its vertices outside tolerance meet must belong to a defect for this driver; where the float
+  // mode differs, its vertices outside tolerance must all show two-sided-back-material-x-only's
+  // pattern (the pixels and colour sums follow from those colours, as for the listed scene).
+  const auto defect_with_signature = [&](uint32_t bit) -> const KnownDefect* {
+    const auto& all = known_defects();
+    const auto it = std::find_if(all.begin(), all.end(), [&](const KnownDefect& d) {
+      return d.signature == bit && std::find(d.drivers.begin(), d.drivers.end(), driver_name(options.driver)) != d.drivers.end();
+    });
+    return it == all.end() ? nullptr : &*it;
+  };
   const auto by_signature = [&]() -> const KnownDefect* {
-    if (float_side_differs || c.spec_sums.out_of_tolerance || !c.spec_conditions_cover) return nullptr;
+    if (float_side_differs) {
+      if (!c.error_mismatches.empty() || c.engine_frames != c.reference_frames) return nullptr;
+      if (!float_outside_is_back_x_only(c, draw_inputs)) return nullptr;
+      c.spec_conditions = lighting::kTwoSidedPerVertexBackMaterial;
+      return defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial);
+    }
+    if (c.spec_sums.out_of_tolerance || !c.spec_conditions_cover) return nullptr;
     const KnownDefect* first = nullptr;
     for (uint32_t bit = 1; bit != 0 && bit <= c.spec_conditions; bit <<= 1) {
       if (!(c.spec_conditions & bit)) continue;
-      const auto& all = known_defects();
-      const auto it = std::find_if(all.begin(), all.end(), [&](const KnownDefect& d) {
-        return d.signature == bit && std::find(d.drivers.begin(), d.drivers.end(), driver_name(options.driver)) != d.drivers.end();
-      });
-      if (it == all.end()) return nullptr;
-      if (!first) first = &*it;
+      const KnownDefect* d = defect_with_signature(bit);
+      if (!d) return nullptr;
+      if (!first) first = d;
     }
     return first;
   };
@@ -435,9 +498,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.defect_by_behaviour = true;
     c.defect_by_signature = true;
     c.verdict = Verdict::KnownDefect;
-    c.reason = fmt::format("{}: {}; recognised by its signature: {}; the float mode, rounding as the reference does, "
-                           "matches the reference",
-                           d->id, problems.front(), lighting::describe_spec_conditions(c.spec_conditions));
+    c.reason = fmt::format("{}: {}; recognised by its signature: {}", d->id, problems.front(),
+                           lighting::describe_spec_conditions(c.spec_conditions));
+    if (!float_side_differs) c.reason += "; the float mode, rounding as the reference does, matches the reference";
   } else {
     c.verdict = Verdict::Fail;
     c.reason = problems.front();

@@ -132,7 +132,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       }
       p.reference = r.v[k];
       ++diff.vertices;
-      bool bad = false, colour_bad = false;
+      bool bad = false, colour_bad = false, red_within = true;
       for (int q = kX; q <= kZ; ++q) diff.stats[q].add(p.engine.window[q], p.reference.window[q]);
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
@@ -153,7 +153,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
           const double d = std::fabs(p.engine.color[c] - double(p.reference.color[c]));
           p.color_error = std::max(p.color_error, std::isnan(d) ? 1e30 : d);
           p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
-          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true;
+          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true, red_within &= c != 0;
         }
         const bool first = diff.vertices - diff.stale_colors == 1;
         if (first || p.color_error > diff.worst_color.color_error ||
@@ -162,7 +162,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         note_worst_color(diff.worst_colors, p);
       }
       if (bad || colour_bad) {
-        diff.outside.push_back({p.draw, p.stream_index, !bad});
+        diff.outside.push_back({p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale});
         ++diff.out_of_tolerance;
         if (diff.violations.size() < 8) {
           std::ostringstream os;

@@ -12,6 +12,7 @@
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/known_defects.h"
 #include "fixedlight/lighting/deviation.h"
+#include "fixedlight/lighting/spec_conditions.h"
 
 namespace fc = fl::conformance;
 namespace fs = std::filesystem;
@@ -107,12 +108,15 @@ TEST_CASE("a known defect without a variation is recognised by its signature in 
       CHECK(c.verdict == fc::Verdict::KnownDefect);
       CHECK(c.defect == &d);
       CHECK(c.defect_by_signature);
-      CHECK(c.float_diff.pass());
+      // The range defects are single precision itself: the float mode matches the reference.
+      if (d.signature != fl::lighting::kTwoSidedPerVertexBackMaterial) CHECK(c.float_diff.pass());
       CHECK_THAT(c.reason, Catch::Contains("recognised by its signature"));
       ++recognised;
     }
   }
-  CHECK(recognised >= 4);  // far-positional-light-vanishes and normal-outside-float-range, two drivers each
+  // far-positional-light-vanishes, normal-outside-float-range, two-sided-back-material-x-only,
+  // two drivers each
+  CHECK(recognised >= 6);
 }
 
 TEST_CASE("a difference only the spec mode shows credits no variation", "[conformance][defects]") {

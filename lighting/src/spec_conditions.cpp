@@ -24,6 +24,11 @@ uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const Mater
   const LightingKey& key = d.key;
   if (!key.lighting) return 0;
   uint32_t c = 0;
+  const MaterialMask varying = key.per_vertex_material | key.color_material;
+  const MaterialMask back_products = material_bit(MaterialProperty::Ambient, kBack) |
+                                     material_bit(MaterialProperty::Diffuse, kBack) |
+                                     material_bit(MaterialProperty::Specular, kBack);
+  if (key.two_side && (varying & back_products)) c |= kTwoSidedPerVertexBackMaterial;
   // The eye-space normal as the spec mode computes it (vertex_terms, GL 2.1 2.11.3).
   Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
   if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
@@ -67,12 +72,14 @@ std::string spec_condition_name(SpecCondition c) {
     case kUndefinedDirection: return "undefined-direction";
     case kNormalOutsideFloatRange: return "normal-outside-float-range";
     case kLightDistanceOverflows: return "light-distance-overflows";
+    case kTwoSidedPerVertexBackMaterial: return "two-sided-per-vertex-back-material";
   }
   return "?";
 }
 
 SpecCondition spec_condition_from_name(const std::string& name) {
-  for (SpecCondition c : {kUndefinedDirection, kNormalOutsideFloatRange, kLightDistanceOverflows})
+  for (SpecCondition c : {kUndefinedDirection, kNormalOutsideFloatRange, kLightDistanceOverflows,
+                          kTwoSidedPerVertexBackMaterial})
     if (spec_condition_name(c) == name) return c;
   return SpecCondition(0);
 }
@@ -89,6 +96,8 @@ std::string describe_spec_conditions(uint32_t conditions) {
       "GL_NORMALIZE or a zero half vector)");
   add(kNormalOutsideFloatRange, "the normal's squared length is outside float's range (GL_NORMALIZE)");
   add(kLightDistanceOverflows, "a positional light is farther than float's range allows (|VP|^2 > FLT_MAX)");
+  add(kTwoSidedPerVertexBackMaterial,
+      "two-sided lighting with a per-vertex back material, and only the green, blue and alpha channels differ");
   return out;
 }
 

@@ -83,7 +83,8 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   std::vector<PostVertex<T>> verts = post_vertices<A>(d, framebuffer_height_, /*clamp_colors=*/false, fused_viewport_);
   const auto vp = viewport_transform<A>(r, framebuffer_height_);
   const bool flat = r.shade_model == GL_FLAT;
-  const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;
+  const std::array<uint32_t, 2> modes = pipe_polygon_modes(r);
+  const bool unfilled = modes[0] != GL_FILL || modes[1] != GL_FILL;
   const bool front_ccw = r.front_face == GL_CCW;
   // The flat-shading stage only exists in the pipeline with a polygon mode (validate_pipeline).
   const bool flatshade_stage = unfilled && flat;
@@ -173,7 +174,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
       }
       // draw_pipe_unfilled.c: the mode of the face the window-space winding says.
       const bool cw = det >= T(0);
-      const uint32_t mode = (cw == front_ccw) ? r.polygon_mode[1] : r.polygon_mode[0];
+      const uint32_t mode = (cw == front_ccw) ? modes[1] : modes[0];
       if (mode == GL_FILL) {
         FeedbackItem<T> item;
         item.token = FeedbackToken::Polygon;

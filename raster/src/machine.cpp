@@ -916,6 +916,7 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   traits.color_material_from_state = (variations_ & lighting::kMesaVboTemplateReapplied) && !color_varies;
   const auto derived = lighting::derive<A>(lighting_, mv, traits);
   d.key = derived.key;
+  d.color_constant = !derived.key.lighting && !color_varies;
 
   const std::size_t n = verts.size();
   // The buffers of an earlier draw where there is one (recycle): each stage rewrites every

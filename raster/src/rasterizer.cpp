@@ -709,7 +709,10 @@ template <Arithmetic A>
 void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, std::vector<PostVertex<T>>& verts) {
   const RasterState& r = d.raster;
   const bool flat = r.shade_model == GL_FLAT;
-  const bool unfilled = r.polygon_mode[0] != GL_FILL || r.polygon_mode[1] != GL_FILL;
+  // What llvmpipe's setup sees as flat: not a draw whose colour is a constant (color_constant).
+  const bool setup_flat = flat && !d.color_constant;
+  const std::array<uint32_t, 2> modes = pipe_polygon_modes(r);
+  const bool unfilled = modes[0] != GL_FILL || modes[1] != GL_FILL;
   const DrawPath path = g.path;
   const uint32_t count = g.vertices();
   bool clipped = false;
@@ -718,7 +721,7 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
   // vertex; otherwise llvmpipe takes the vertices as they are (lp_setup_vbuf.c).
   const bool pipeline = unfilled || clipped;
 
-  if (!pipeline && g.mode == GL_TRIANGLES && count == 9 && !flat && path != DrawPath::Elements &&
+  if (!pipeline && g.mode == GL_TRIANGLES && count == 9 && !setup_flat && path != DrawPath::Elements &&
       (variations_ & lighting::kLlvmpipeNineVertexTriangles)) {
     // Known reference defect llvmpipe-nine-vertex-triangles (GL 2.1 3.5 wants all three
     // triangles): lp_setup_analyse_triangles, written for one desktop compositor's window bars,
@@ -739,7 +742,7 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
     }
   }
   std::vector<Primitive> prims = decompose_segment(g, /*setup_closes_loops=*/!pipeline);
-  if (!pipeline && g.mode == GL_QUADS && !flat && path != DrawPath::Elements) {
+  if (!pipeline && g.mode == GL_QUADS && !setup_flat && path != DrawPath::Elements) {
     // lp_setup_draw_arrays splits a smooth quad along v0-v2: (v0, v1, v2), (v0, v2, v3).
     for (std::size_t k = 0; k + 1 < prims.size(); k += 2) {
       const uint32_t q = prims[k].v[0];  // quads decompose to (q, q+1, q+3), (q+1, q+2, q+3)
@@ -798,7 +801,7 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
           v[k].secondary[0] = v[2].secondary[0];
         }
       const bool cw = det >= T(0);
-      const uint32_t mode = (cw == front_ccw) ? r.polygon_mode[1] : r.polygon_mode[0];
+      const uint32_t mode = (cw == front_ccw) ? modes[1] : modes[0];
       if (mode == GL_FILL) {
         triangle(drawn, v[0], v[1], v[2]);
       } else if (mode == GL_LINE) {

@@ -58,6 +58,7 @@ struct VertexDiff {
     uint32_t draw = 0;
     int64_t stream_index = -1;
     bool colour_only = false;
+    bool red_within = false;  // its first colour channel is within tolerance
   };
   std::vector<Outside> outside;
   // Of the spec mode's vertices outside tolerance, those whose value GL leaves undefined

@@ -26,13 +26,19 @@ enum SpecCondition : uint32_t {
   // A positional light whose squared distance from the vertex exceeds FLT_MAX (farther than about
   // 1.8e19): a float implementation's DP3/RSQ makes VP the zero vector.
   kLightDistanceOverflows = 1u << 2,
+  // Two-sided lighting with a back material property (ambient, diffuse or specular) that varies
+  // per vertex (glColorMaterial on the back face, glMaterial(GL_BACK) inside glBegin/glEnd): the
+  // draws where Mesa's X-only back products show (known defect two-sided-back-material-x-only).
+  // Unlike the others it marks where the engine's float mode cannot follow the reference.
+  kTwoSidedPerVertexBackMaterial = 1u << 3,
 };
 
 // The conditions that hold for this vertex (either face), 0 for an ordinary vertex.
 uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const MaterialPair> per_vertex_materials,
                          const LightingInput<double>& v);
 
-// "undefined-direction", "normal-outside-float-range", "light-distance-overflows" (one bit), and
+// "undefined-direction", "normal-outside-float-range", "light-distance-overflows",
+// "two-sided-per-vertex-back-material" (one bit), and
 // the readable form of several ("a light at the vertex or a zero normal ...").
 std::string spec_condition_name(SpecCondition c);
 std::string describe_spec_conditions(uint32_t conditions);

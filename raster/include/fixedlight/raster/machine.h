@@ -46,6 +46,18 @@ struct RasterState {
   friend bool operator==(const RasterState&, const RasterState&) = default;
 };
 
+// The polygon modes the draw module sees (front, back). GL 2.1 3.5.4 applies a face's mode only
+// to the faces that survive culling, so the culled face's mode cannot matter; Mesa's state
+// tracker makes that so by copying the other face's mode over the culled one's
+// (st_atom_rasterizer.c, "Simplify when culling is active"), and the draw module then runs no
+// unfilled stage (nor the flat-shading stage it brings) when the surviving face fills.
+inline std::array<uint32_t, 2> pipe_polygon_modes(const RasterState& r) {
+  std::array<uint32_t, 2> m{r.polygon_mode[0], r.polygon_mode[1]};
+  if (r.cull && (r.cull_face == 0x0404 || r.cull_face == 0x0408)) m[0] = m[1];  // GL_FRONT, GL_FRONT_AND_BACK
+  if (r.cull && (r.cull_face == 0x0405 || r.cull_face == 0x0408)) m[1] = m[0];  // GL_BACK, GL_FRONT_AND_BACK
+  return m;
+}
+
 // One client array as glVertexPointer/glNormalPointer/glColorPointer set it.
 struct ClientArray {
   bool enabled = false;
@@ -94,6 +106,11 @@ struct ProcessedDraw {
   // A streamed chunk's segments of the draw (draw_split.h), over this chunk's vertices; empty
   // for a whole draw, whose segments follow from mode, size and path.
   std::vector<Segment> segments;
+  // Lighting off and no per-vertex colour (no colour array, no glColor in the vbo vertex format):
+  // Mesa's fixed-function fragment program then reads the current colour as a constant instead
+  // of the COL0 varying (ff_fragment_shader.cpp get_fp_input_mask), and llvmpipe's setup treats
+  // a GL_FLAT draw as smooth (measured: the quad split of lp_setup_draw_arrays follows).
+  bool color_constant = false;
   // glDrawElements: the most indices the draw module takes as one piece (elements_piece_limit).
   uint32_t elements_piece_limit = kPieceVertices;
   std::shared_ptr<const DrawLightingInputs<A>> lighting_inputs;  // with Machine::set_keep_lighting_inputs
