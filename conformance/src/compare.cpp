@@ -403,12 +403,33 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     return std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
   };
   // The first registered defect, in the registry's order, whose variation for this driver
-  // explains the whole difference on its own.
+  // explains the whole difference on its own; failing that, the first two together, among the
+  // variations that each remove some of the float mode's vertices outside tolerance (a scene can
+  // meet two defects at once, and the data shows no need for more).
   const auto recognise = [&](const auto& explains) -> const KnownDefect* {
+    if (!float_side_differs) return nullptr;
+    std::vector<std::pair<const KnownDefect*, uint32_t>> with_variation;
     for (const KnownDefect& d : known_defects()) {
       const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
-      if (v && (options.variations & v->bit) == 0 && float_side_differs && explains(v->bit)) return &d;
+      if (!v || (options.variations & v->bit) != 0) continue;
+      if (explains(v->bit)) return &d;
+      with_variation.emplace_back(&d, v->bit);
     }
+    if (!c.float_diff.structure_ok || c.float_diff.out_of_tolerance == 0) return nullptr;
+    std::vector<std::pair<const KnownDefect*, uint32_t>> helping;
+    for (const auto& [d, bit] : with_variation) {
+      EngineOptions with = eo;
+      with.variations |= bit;
+      const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
+      const VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
+      if (q.structure_ok && q.out_of_tolerance < c.float_diff.out_of_tolerance) helping.emplace_back(d, bit);
+    }
+    for (std::size_t i = 0; i < helping.size(); ++i)
+      for (std::size_t j = i + 1; j < helping.size(); ++j)
+        if (explains(helping[i].second | helping[j].second)) {
+          c.second_defect = helping[j].first;
+          return helping[i].first;
+        }
     return nullptr;
   };
   // The registered defect with a signature: where only the spec mode differs, every condition
@@ -489,8 +510,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.defect = d;
     c.defect_by_behaviour = true;
     c.verdict = Verdict::KnownDefect;
-    c.reason = fmt::format("{}: {}; recognised by its behaviour: the engine with variation {} matches the reference",
-                           d->id, problems.front(), d->variation_for(std::string(driver_name(options.driver)))->name);
+    const std::string driver(driver_name(options.driver));
+    if (c.second_defect)
+      c.reason = fmt::format("{} and {}: {}; recognised by their behaviour: the engine with variations {} and {} together "
+                             "matches the reference (neither alone does)",
+                             d->id, c.second_defect->id, problems.front(), d->variation_for(driver)->name,
+                             c.second_defect->variation_for(driver)->name);
+    else
+      c.reason = fmt::format("{}: {}; recognised by its behaviour: the engine with variation {} matches the reference",
+                             d->id, problems.front(), d->variation_for(driver)->name);
   } else if (const KnownDefect* d = options.recognise_defects ? by_signature() : nullptr) {
     // Only the spec mode differs, the float mode matches, and every vertex outside tolerance
     // meets a registered defect's signature (an input beyond float's range).
@@ -505,7 +533,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::Fail;
     c.reason = problems.front();
     for (std::size_t i = 1; i < problems.size(); ++i) c.reason += "; " + problems[i];
-    if (!float_side_differs)
+    if (!float_side_differs && options.variations)
+      c.reason += "; with the variations given the float mode matches the reference (the spec mode follows GL and "
+                  "takes no variation)";
+    else if (!float_side_differs)
       c.reason += "; the float mode, rounding as the reference does, matches the reference: the exact equation and "
                   "the reference's single precision part here, and no registered defect names it";
   }
@@ -684,6 +715,9 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                                               : "listed for this scene",
                       c.defect->id,
                       c.defect->title);
+  if (c.second_defect)
+    os << fmt::format("known reference defect recognised with it: {} ({})\n", c.second_defect->id,
+                      c.second_defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
 
@@ -752,6 +786,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   if (c.defect) {
     j["known_defect"] = c.defect->id;
     j["known_defect_by"] = c.defect_by_signature ? "signature" : c.defect_by_behaviour ? "behaviour" : "scene list";
+    if (c.second_defect) j["second_known_defect"] = c.second_defect->id;
   }
   j["not_comparable"] = nlohmann::json::array();
   for (const auto& nc : c.not_comparable)

@@ -157,3 +157,22 @@ TEST_CASE("GL-undefined vertex values are left to the float mode, which matches 
     CHECK_THAT(c.reason, Catch::Contains("GL leaves undefined"));
   }
 }
+
+TEST_CASE("a scene meeting two known defects names both, when only their variations together explain it",
+          "[conformance][defects]") {
+  // Written from the README alone: shininess 0 with a spot light (shininess-zero-lit-exponent)
+  // and vertices with w != 1 (vertex-w-not-divided) in one scene.
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "user_extreme_misc.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    REQUIRE(c.second_defect != nullptr);
+    const std::set<std::string> named{c.defect->id, c.second_defect->id};
+    CHECK(named == std::set<std::string>{"shininess-zero-lit-exponent", "vertex-w-not-divided"});
+    CHECK_THAT(c.reason, Catch::Contains("together matches the reference"));
+  }
+}

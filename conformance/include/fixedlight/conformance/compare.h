@@ -92,6 +92,9 @@ struct SceneComparison {
   // ... and by its signature: a registered condition of the vertices (lighting::SpecCondition)
   // that explains every spec-mode vertex outside tolerance, where the float mode matches.
   bool defect_by_signature = false;
+  // A second defect recognised with the first: only the two variations together explain the
+  // difference (recognised by behaviour).
+  const KnownDefect* second_defect = nullptr;
   // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
   // bits), and whether every one of them has one.
   uint32_t spec_conditions = 0;
