@@ -187,7 +187,11 @@ int run_compare(const std::string& source, const std::string& driver, const std:
   for (const std::string& v : variations) {
     const uint32_t bit = fl::lighting::variation_from_name(v);
     if (bit == 0) {
-      std::cerr << "fixedlight compare: --variation " << v << ": unknown variation\n";
+      std::string known;
+      for (uint32_t b = 1; b != 0; b <<= 1)
+        if (const std::string_view name = fl::lighting::variation_name(b); !name.empty())
+          known += (known.empty() ? "" : ", ") + std::string(name);
+      std::cerr << "fixedlight compare: --variation " << v << ": unknown variation (known: " << known << ")\n";
       return kExitBadInput;
     }
     o.variations |= bit;

@@ -574,6 +574,8 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
                       p.reference.window.x, p.reference.window.y, p.reference.window.z);
   }
   os << fmt::format("    {} vertices outside tolerance\n", d.out_of_tolerance);
+  if (d.undefined_by_gl && !d.violations.empty())
+    os << fmt::format("    (the lines below may include the {} vertices GL leaves undefined)\n", d.undefined_by_gl);
   for (const std::string& v : d.violations) os << "      " << v << "\n";
 }
 

@@ -21,7 +21,10 @@ double ulp_distance(float a, float b) {
 }
 
 void QuantityStats::add(double engine, float reference) {
-  const double d = std::fabs(engine - double(reference));
+  // The same NaN or infinity on both sides is no difference (inf - inf would be NaN); one side
+  // non-finite counts as 1e30, the figure a report shows for "no common value".
+  const bool same = (std::isnan(engine) && std::isnan(reference)) || engine == double(reference);
+  const double d = same ? 0.0 : std::fabs(engine - double(reference));
   const double e = std::isnan(d) ? 1e30 : d;
   max_abs = std::max(max_abs, e);
   sum_abs += e;
@@ -150,7 +153,9 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       } else {
         for (int c = 0; c < 4; ++c) {
           diff.stats[kR + c].add(p.engine.color[c], p.reference.color[c]);
-          const double d = std::fabs(p.engine.color[c] - double(p.reference.color[c]));
+          const bool same = (std::isnan(p.engine.color[c]) && std::isnan(p.reference.color[c])) ||
+                            p.engine.color[c] == double(p.reference.color[c]);
+          const double d = same ? 0.0 : std::fabs(p.engine.color[c] - double(p.reference.color[c]));
           p.color_error = std::max(p.color_error, std::isnan(d) ? 1e30 : d);
           p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
           if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true, red_within &= c != 0;
