@@ -1,6 +1,7 @@
 // Per-term attribution of the worst vertices (attribution.h).
 #include "fixedlight/conformance/attribution.h"
 
+#include <GL/gl.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -275,10 +276,15 @@ std::vector<Attribution> attribute_worst_vertices(const VertexDiff& float_diff,
       if (distance(back) < distance(front)) chosen = back;
     }
     if (distance(chosen) > 1e-4) {
-      a.note = fmt::format(
-          "the colour the engine reports here is not this vertex's own lit colour (off by {:.3g}, relative): flat shading "
-          "gives it the provoking vertex's colour",
-          distance(chosen));
+      // Flat shading gives the vertex the provoking vertex's colour; otherwise the float run had
+      // something the spec mode's terms do not (a variation given with --variation).
+      a.note = draw->raster.shade_model == GL_FLAT
+                   ? fmt::format("the colour the engine reports here is not this vertex's own lit colour (off by {:.3g}, "
+                                 "relative): flat shading gives it the provoking vertex's colour",
+                                 distance(chosen))
+                   : fmt::format("the colour the engine reports here is not the spec mode's lit colour of this vertex (off "
+                                 "by {:.3g}, relative): the engine ran with a variation the spec mode does not take",
+                                 distance(chosen));
       continue;
     }
     a.attributed = true;
