@@ -17,13 +17,11 @@ namespace {
 // splitmix64: a fixed stream for a seed, independent of the standard library's distributions.
 class Random {
  public:
-  explicit Random(uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
-  uint64_t next() {
-    uint64_t z = (state_ += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
+  // The seed is mixed first: splitmix64 advances its state by a constant, so seeding it with
+  // seed * constant would make seed N + 1's stream seed N's shifted by one draw (neighbouring seeds
+  // gave nearly the same scenes).
+  explicit Random(uint64_t seed) : state_(mix(seed ^ 0xD1B54A32D192ED03ull)) {}
+  uint64_t next() { return mix(state_ += 0x9E3779B97F4A7C15ull); }
   int below(int n) { return static_cast<int>(next() % static_cast<uint64_t>(n)); }  // [0, n)
   int between(int lo, int hi) { return lo + below(hi - lo + 1); }                     // [lo, hi]
   bool chance(int percent) { return below(100) < percent; }
@@ -37,6 +35,11 @@ class Random {
   const T& pick(const std::vector<T>& v) { return v[static_cast<std::size_t>(below(static_cast<int>(v.size())))]; }
 
  private:
+  static uint64_t mix(uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+  }
   uint64_t state_;
 };
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "differential.h"
@@ -18,6 +19,29 @@ TEST_CASE("random scenes: the same seed gives the same scene, other seeds other 
   std::set<std::string> distinct;
   for (uint64_t seed = 1; seed <= 50; ++seed) distinct.insert(ft::generate_scene(seed));
   CHECK(distinct.size() == 50);
+}
+
+TEST_CASE("random scenes: neighbouring seeds give unrelated scenes", "[tools][random]") {
+  // A generator whose stream for seed N + 1 is seed N's shifted by one draw repeats many of its
+  // drawn values from seed to seed; independent streams share almost none (only the statements
+  // with random decimals are counted, not the fixed boilerplate).
+  auto lines = [](uint64_t seed) {
+    std::set<std::string> out;
+    std::istringstream in(ft::generate_scene(seed));
+    for (std::string l; std::getline(in, l);)
+      if (l.find_first_of("123456789") != std::string::npos && l.find('.') != std::string::npos) out.insert(l);
+    return out;
+  };
+  double shared = 0.0;
+  for (uint64_t seed = 1; seed <= 40; ++seed) {
+    const auto a = lines(seed), b = lines(seed + 1);
+    std::size_t common = 0;
+    for (const std::string& l : a) common += b.count(l);
+    shared += double(common) / double(std::min(a.size(), b.size()));
+  }
+  shared /= 40.0;
+  INFO("mean share of a scene's lines found in the next seed's: " << shared);
+  CHECK(shared < 0.13);  // measured: 0.095 here; 0.176 with the shifted streams
 }
 
 TEST_CASE("random scenes are valid scenes that draw and light", "[tools][random]") {
