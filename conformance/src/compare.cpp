@@ -107,8 +107,10 @@ class DrawInputs {
     for (const VertexDiff::Outside& o : outside)
       if (o.stream_index >= 0) wanted_draw.emplace(o.stream_index, o.draw);
     std::unordered_map<int64_t, std::pair<const raster::ProcessedDraw<Arithmetic::Spec>*, std::size_t>> where;
+    std::unordered_map<uint32_t, const raster::DrawLightingInputs<Arithmetic::Spec>*> by_marker;  // first per draw
     for (const auto& d : draws) {
       if (!d.lighting_inputs) continue;
+      if (!d.lighting_inputs->vertices.empty()) by_marker.try_emplace(d.draw_index, d.lighting_inputs.get());
       for (std::size_t i = 0; i < d.stream_index.size(); ++i) {
         const auto w = wanted_draw.find(static_cast<int64_t>(d.stream_index[i]));
         if (w == wanted_draw.end()) continue;
@@ -124,15 +126,11 @@ class DrawInputs {
       if (it != where.end()) {
         const raster::DrawLightingInputs<Arithmetic::Spec>& in = *it->second.first->lighting_inputs;
         cond = lighting::spec_conditions(in.derived, in.materials, in.vertices[it->second.second]);
-      } else if (o.stream_index < 0) {
+      } else if (const auto m = by_marker.find(o.draw); o.stream_index < 0 && m != by_marker.end()) {
         // A vertex made by clipping: only its draw's conditions (a per-vertex one cannot be known).
-        for (const auto& d : draws) {
-          if (d.draw_index != o.draw || !d.lighting_inputs || d.lighting_inputs->vertices.empty()) continue;
-          const raster::DrawLightingInputs<Arithmetic::Spec>& in = *d.lighting_inputs;
-          cond = lighting::spec_conditions(in.derived, in.materials, in.vertices.front()) &
-                 lighting::kTwoSidedPerVertexBackMaterial;
-          break;
-        }
+        const raster::DrawLightingInputs<Arithmetic::Spec>& in = *m->second;
+        cond = lighting::spec_conditions(in.derived, in.materials, in.vertices.front()) &
+               lighting::kTwoSidedPerVertexBackMaterial;
       }
       out.push_back(cond);
     }
@@ -378,55 +376,60 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // difference that the float mode shows (vertices, colour sums, pixels, frames or GL errors): where
   // the float mode matches and only the spec mode differs, every variation would "match" without
   // explaining anything, so none is credited.
-  bool float_side_pixels_pass = c.engine_frames == c.reference_frames;
-  for (const PixelDiff& p : c.pixels) float_side_pixels_pass = float_side_pixels_pass && p.pass();
+  bool pixels_pass = c.engine_frames == c.reference_frames;
+  for (const PixelDiff& p : c.pixels) pixels_pass = pixels_pass && p.pass();
   const bool float_side_differs = (!c.float_diff.pass() && !c.structure_from_llvmpipe_program) ||
-                                  c.float_sums.out_of_tolerance || !float_side_pixels_pass ||
-                                  !c.error_mismatches.empty();
-  // Whether the engine with these variations on matches the reference in everything compared:
-  // vertices, colour sums, GL errors and (against llvmpipe) pixels.
-  const auto explained_by = [&](uint32_t bits) {
+                                  c.float_sums.out_of_tolerance || !pixels_pass || !c.error_mismatches.empty();
+  // The engine with these variations on: whether it matches the reference in everything compared
+  // (vertices, colour sums, GL errors and, against llvmpipe, pixels), and how many of its vertices
+  // are still outside tolerance (what a pair of variations is chosen by).
+  struct VariationTrial {
+    bool explains = false;
+    bool structure_ok = false;
+    uint64_t vertices_outside = 0;
+  };
+  const auto try_variations = [&](uint32_t bits) {
+    VariationTrial t;
     EngineOptions with = eo;
     with.variations |= bits;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
-    if (!diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback)).pass())
-      return false;
-    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) return false;
-    if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return false;
-    if (!compare_pixels) return true;
+    const VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
+    t.structure_ok = q.structure_ok;
+    t.vertices_outside = q.out_of_tolerance;
+    if (!q.pass()) return t;
+    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) return t;
+    if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return t;
+    if (!compare_pixels) {
+      t.explains = true;
+      return t;
+    }
     with.llvmpipe_program = true;
     with.feedback_pass_vbo = false;
     const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
-    if (lq.frames.size() != ref.frames.size()) return false;
+    if (lq.frames.size() != ref.frames.size()) return t;
     std::vector<PixelDiff> qp = diff_frames(lq.frames, ref.frames);
     mark_not_comparable(qp, c.not_comparable);
-    return std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
+    t.explains = std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
+    return t;
   };
   // The first registered defect, in the registry's order, whose variation for this driver
   // explains the whole difference on its own; failing that, the first two together, among the
   // variations that each remove some of the float mode's vertices outside tolerance (a scene can
   // meet two defects at once, and the data shows no need for more).
-  const auto recognise = [&](const auto& explains) -> const KnownDefect* {
+  const auto recognise = [&]() -> const KnownDefect* {
     if (!float_side_differs) return nullptr;
-    std::vector<std::pair<const KnownDefect*, uint32_t>> with_variation;
+    std::vector<std::pair<const KnownDefect*, uint32_t>> helping;
     for (const KnownDefect& d : known_defects()) {
       const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
       if (!v || (options.variations & v->bit) != 0) continue;
-      if (explains(v->bit)) return &d;
-      with_variation.emplace_back(&d, v->bit);
+      const VariationTrial t = try_variations(v->bit);
+      if (t.explains) return &d;
+      if (t.structure_ok && t.vertices_outside < c.float_diff.out_of_tolerance) helping.emplace_back(&d, v->bit);
     }
     if (!c.float_diff.structure_ok || c.float_diff.out_of_tolerance == 0) return nullptr;
-    std::vector<std::pair<const KnownDefect*, uint32_t>> helping;
-    for (const auto& [d, bit] : with_variation) {
-      EngineOptions with = eo;
-      with.variations |= bit;
-      const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
-      const VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
-      if (q.structure_ok && q.out_of_tolerance < c.float_diff.out_of_tolerance) helping.emplace_back(d, bit);
-    }
     for (std::size_t i = 0; i < helping.size(); ++i)
       for (std::size_t j = i + 1; j < helping.size(); ++j)
-        if (explains(helping[i].second | helping[j].second)) {
+        if (try_variations(helping[i].second | helping[j].second).explains) {
           c.second_defect = helping[j].first;
           return helping[i].first;
         }
@@ -478,8 +481,6 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::KnownDefect;
     // Some defects are the reference's single-precision arithmetic itself: the float mode,
     // rounding as the reference does, then matches it and only the spec mode differs.
-    bool pixels_pass = c.engine_frames == c.reference_frames;
-    for (const PixelDiff& p : c.pixels) pixels_pass = pixels_pass && p.pass();
     const bool float_matches = c.float_diff.pass() && !c.float_sums.out_of_tolerance && pixels_pass &&
                                c.error_mismatches.empty();
     c.reason = c.defect->id +
@@ -490,7 +491,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // The difference is the listed defect only if the engine with the defect's variation on
     // reproduces the reference.
     const KnownDefect::Variation& variation = *c.defect->variation_for(std::string(driver_name(options.driver)));
-    if (float_side_differs && explained_by(variation.bit)) {
+    if (float_side_differs && try_variations(variation.bit).explains) {
       c.verdict = Verdict::KnownDefect;
       c.reason = fmt::format("{}: {}; the engine with variation {} matches the reference", c.defect->id,
                              problems.front(), variation.name);
@@ -504,7 +505,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
                              problems.front(), c.defect->id, variation.name);
     }
-  } else if (const KnownDefect* d = options.recognise_defects ? recognise(explained_by) : nullptr) {
+  } else if (const KnownDefect* d = options.recognise_defects ? recognise() : nullptr) {
     // A scene nobody listed (a program, a trace, a user's scene) meeting a registered defect:
     // named by its behaviour, the way the listed scenes are confirmed.
     c.defect = d;
@@ -519,14 +520,14 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     else
       c.reason = fmt::format("{}: {}; recognised by its behaviour: the engine with variation {} matches the reference",
                              d->id, problems.front(), d->variation_for(driver)->name);
-  } else if (const KnownDefect* d = options.recognise_defects ? by_signature() : nullptr) {
-    // Only the spec mode differs, the float mode matches, and every vertex outside tolerance
-    // meets a registered defect's signature (an input beyond float's range).
-    c.defect = d;
+  } else if (const KnownDefect* signed_defect = options.recognise_defects ? by_signature() : nullptr) {
+    // Every vertex outside tolerance meets a registered defect's signature: an input beyond
+    // float's range where only the spec mode differs, or two-sided-back-material-x-only's pattern.
+    c.defect = signed_defect;
     c.defect_by_behaviour = true;
     c.defect_by_signature = true;
     c.verdict = Verdict::KnownDefect;
-    c.reason = fmt::format("{}: {}; recognised by its signature: {}", d->id, problems.front(),
+    c.reason = fmt::format("{}: {}; recognised by its signature: {}", signed_defect->id, problems.front(),
                            lighting::describe_spec_conditions(c.spec_conditions));
     if (!float_side_differs) c.reason += "; the float mode, rounding as the reference does, matches the reference";
   } else {

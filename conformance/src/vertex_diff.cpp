@@ -20,12 +20,20 @@ double ulp_distance(float a, float b) {
   return std::fabs(double(ordered(a) - ordered(b)));
 }
 
-void QuantityStats::add(double engine, float reference) {
-  // The same NaN or infinity on both sides is no difference (inf - inf would be NaN); one side
-  // non-finite counts as 1e30, the figure a report shows for "no common value".
+namespace {
+
+// |engine - reference| as the reports show it: the same NaN or infinity on both sides is no
+// difference (inf - inf would be NaN); one side non-finite counts as 1e30, "no common value".
+double reported_difference(double engine, float reference) {
   const bool same = (std::isnan(engine) && std::isnan(reference)) || engine == double(reference);
   const double d = same ? 0.0 : std::fabs(engine - double(reference));
-  const double e = std::isnan(d) ? 1e30 : d;
+  return std::isnan(d) ? 1e30 : d;
+}
+
+}  // namespace
+
+void QuantityStats::add(double engine, float reference) {
+  const double e = reported_difference(engine, reference);
   max_abs = std::max(max_abs, e);
   sum_abs += e;
   max_ulps = std::max(max_ulps, ulp_distance(static_cast<float>(engine), reference));
@@ -153,10 +161,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       } else {
         for (int c = 0; c < 4; ++c) {
           diff.stats[kR + c].add(p.engine.color[c], p.reference.color[c]);
-          const bool same = (std::isnan(p.engine.color[c]) && std::isnan(p.reference.color[c])) ||
-                            p.engine.color[c] == double(p.reference.color[c]);
-          const double d = same ? 0.0 : std::fabs(p.engine.color[c] - double(p.reference.color[c]));
-          p.color_error = std::max(p.color_error, std::isnan(d) ? 1e30 : d);
+          p.color_error = std::max(p.color_error, reported_difference(p.engine.color[c], p.reference.color[c]));
           p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
           if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true, red_within &= c != 0;
         }
