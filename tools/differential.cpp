@@ -5,10 +5,9 @@
 
 #include <algorithm>
 #include <chrono>
-#include <fstream>
 #include <sstream>
 
-#include "fixedlight/conformance/known_defects.h"
+#include "fixedlight/conformance/image_io.h"
 
 namespace fl::tools {
 
@@ -432,10 +431,7 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
   int candidate = 0;
   auto compare_text = [&](const std::string& text, conformance::Driver driver, const std::string& name) {
     const auto file = dir / name;
-    {
-      std::ofstream out(file);
-      out << text;
-    }
+    conformance::write_file_atomically(file, text);
     conformance::CompareOptions o;
     o.driver = driver;
     o.attribute = false;
@@ -466,6 +462,9 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
         std::vector<bool> fixed(lines.size(), false);
         for (std::size_t i = 0; i < lines.size(); ++i)
           fixed[i] = lines[i].rfind("glutInit", 0) == 0 || lines[i].rfind("/*", 0) == 0;
+        // The reason of the text the reproducer holds: the whole scene's, or the last candidate
+        // the minimiser kept (the cut-down text is the last one that still failed).
+        std::string cut_reason = c.reason;
         if (options.minimise) {
           // Still failing the same way, as an ordinary scene: no GL error in the reference, no
           // primitive left open.
@@ -473,25 +472,21 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
           lines = minimise_lines(lines, fixed, [&](const std::vector<std::string>& candidate_lines) {
             if (!balanced(candidate_lines)) return false;
             const auto cc = compare_text(join(candidate_lines), driver, fmt::format("candidate-{}.scn", ++candidate));
-            return cc.verdict == conformance::Verdict::Fail && cc.calls_with_errors == 0 &&
-                   failure_kind(cc.reason) == kind;
+            const bool same_failure = cc.verdict == conformance::Verdict::Fail && cc.calls_with_errors == 0 &&
+                                      failure_kind(cc.reason) == kind;
+            if (same_failure) cut_reason = cc.reason;
+            return same_failure;
           });
         }
         dc.reproducer_statements = lines.size();
-        const auto cut = compare_text(join(lines), driver, fmt::format("cut-{}.scn", ++candidate));
-        std::string header = fmt::format(
+        const std::string header = fmt::format(
             "/* fixedlight random: seed {} on {}{}.\n * Reason: {}\n */\n", seed, conformance::driver_name(driver),
-            options.minimise ? ", cut down by deleting statements" : "", cut.reason);
+            options.minimise ? ", cut down by deleting statements" : "", cut_reason);
         dc.reproducer = header + join(lines);
         if (!options.out_dir.empty()) {
           std::filesystem::create_directories(options.out_dir);
           dc.written = options.out_dir / name;
-          const auto tmp = dc.written.string() + ".tmp";
-          {
-            std::ofstream out(tmp);
-            out << dc.reproducer;
-          }
-          std::filesystem::rename(tmp, dc.written);
+          conformance::write_file_atomically(dc.written, dc.reproducer);
         }
       }
       if (progress) progress(dc);
