@@ -331,6 +331,21 @@ void light_vertex_spec(const DerivedLighting<double>& d, std::span<const Materia
 
 }  // namespace
 
+SpecVertexGeometry spec_vertex_geometry(const DerivedLighting<double>& d, const LightingInput<double>& v) {
+  SpecVertexGeometry g;
+  g.normal = {dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
+  if (d.key.rescale_normal && !d.key.normalize) g.normal = g.normal * d.normal_scale;
+  g.eye = transform_point(d.eye_from_object, v.position);
+  g.finite = g.eye.w != 0.0;
+  g.point = g.finite ? g.eye.xyz() * (1.0 / g.eye.w) : g.eye.xyz();
+  return g;
+}
+
+Vec3d spec_eye_vector(const LightingKey& key, const SpecVertexGeometry& g) {
+  if (!key.local_viewer) return {0, 0, 1};
+  return g.finite ? unit(-g.point) : Vec3d{0, 0, 0};
+}
+
 VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const MaterialPair> pvm,
                          const LightingInput<double>& v, int face) {
   const LightingKey& key = d.key;
@@ -338,15 +353,12 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
   t.face = face;
   t.separate_specular = key.separate_specular;
   // 2.11.3: n_eye = n M^-1 over the upper-left 3x3; then rescale by f, then normalise.
-  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
-  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
-  if (key.normalize) n = unit(n);
+  const SpecVertexGeometry g = spec_vertex_geometry(d, v);
+  Vec3d n = key.normalize ? unit(g.normal) : g.normal;
   if (face == kBack) n = -n;  // 2.14.1: back faces light with -n
-
-  // The vertex in eye coordinates, as a homogeneous point.
-  const Vec4d V = transform_point(d.eye_from_object, v.position);
-  const bool v_finite = V.w != 0.0;
-  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
+  const Vec4d& V = g.eye;
+  const bool v_finite = g.finite;
+  const Vec3d& v3 = g.point;
 
   const Material m = material_at(d, pvm, v, face);
   t.material = m;
@@ -398,7 +410,7 @@ VertexTerms vertex_terms(const DerivedLighting<double>& d, std::span<const Mater
     // f_i = 1 when n (.) VP_pli != 0, i.e. n . VP > 0; otherwise there is no specular term at
     // all, and the half vector (which may then be the zero vector) is not needed.
     if (lt.n_dot_vp != 0.0) {
-      const Vec3d ve = key.local_viewer ? (v_finite ? unit(-v3) : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
+      const Vec3d ve = spec_eye_vector(key, g);
       const Normalised half = normalised(vp + ve);
       lt.half_length = half.length;
       const Vec3d h = half.unit;

@@ -3,6 +3,7 @@
 #include <cfloat>
 #include <cmath>
 
+#include "fixedlight/lighting/terms.h"
 #include "fixedlight/lighting/vecmath.h"
 
 namespace fl::lighting {
@@ -29,9 +30,9 @@ uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const Mater
                                      material_bit(MaterialProperty::Diffuse, kBack) |
                                      material_bit(MaterialProperty::Specular, kBack);
   if (key.two_side && (varying & back_products)) c |= kTwoSidedPerVertexBackMaterial;
-  // The eye-space normal as the spec mode computes it (vertex_terms, GL 2.1 2.11.3).
-  Vec3d n{dot(v.normal, d.normal_rows[0]), dot(v.normal, d.normal_rows[1]), dot(v.normal, d.normal_rows[2])};
-  if (key.rescale_normal && !key.normalize) n = n * d.normal_scale;
+  // The eye-space geometry the spec mode lights with (vertex_terms).
+  const SpecVertexGeometry g = spec_vertex_geometry(d, v);
+  const Vec3d& n = g.normal;
   if (key.normalize) {
     if (is_zero(n)) {
       c |= kUndefinedDirection;
@@ -40,15 +41,12 @@ uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const Mater
       if (n2 < double(FLT_MIN) || n2 > double(FLT_MAX)) c |= kNormalOutsideFloatRange;
     }
   }
-  const Vec4d V = transform_point(d.eye_from_object, v.position);
-  const bool v_finite = V.w != 0.0;
-  const Vec3d v3 = v_finite ? V.xyz() * (1.0 / V.w) : V.xyz();
   for (int li = 0; li < key.enabled_lights; ++li) {
     const DerivedLight<double>& L = d.lights[li];
     if (L.key.spot && is_zero(L.spot_direction)) c |= kUndefinedDirection;  // a zero spot direction
     Vec3d vp = L.direction;
-    if (!L.key.directional && v_finite) {
-      const Vec3d diff = L.position.xyz() - v3;
+    if (!L.key.directional && g.finite) {
+      const Vec3d diff = L.position.xyz() - g.point;
       if (is_zero(diff)) {
         c |= kUndefinedDirection;
         continue;
@@ -56,12 +54,11 @@ uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const Mater
       if (squared_length(diff) > double(FLT_MAX)) c |= kLightDistanceOverflows;
       vp = normalised(diff).unit;
     } else if (!L.key.directional) {
-      vp = normalised(-V.xyz()).unit;
+      vp = normalised(-g.eye.xyz()).unit;
     }
     // The half vector matters only where the specular term is lit (n.VP > 0).
     if (!key.shininess_zero && dot(n, vp) > 0.0) {
-      const Vec3d ve = key.local_viewer ? (v_finite ? normalised(-v3).unit : Vec3d{0, 0, 0}) : Vec3d{0, 0, 1};
-      if (is_zero(vp + ve)) c |= kUndefinedDirection;
+      if (is_zero(vp + spec_eye_vector(key, g))) c |= kUndefinedDirection;
     }
   }
   return c;

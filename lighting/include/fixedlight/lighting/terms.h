@@ -47,6 +47,19 @@ struct VertexTerms {
   bool color_tracked[4] = {false, false, false, false};  // emission, ambient, diffuse, specular follow the colour
 };
 
+// The spec mode's eye-space geometry of a vertex: what vertex_terms lights with and what
+// spec_conditions (spec_conditions.h) inspects, computed in one place.
+struct SpecVertexGeometry {
+  Vec3d normal{};     // n M^-1 over the upper-left 3x3, rescaled (GL 2.1 2.11.3), not yet normalised
+  Vec4d eye{};        // the vertex in eye coordinates, as a homogeneous point
+  bool finite = true; // eye.w != 0
+  Vec3d point{};      // eye.xyz / eye.w (eye.xyz for a point at infinity)
+};
+SpecVertexGeometry spec_vertex_geometry(const DerivedLighting<double>& derived, const LightingInput<double>& vertex);
+// VP_e: (0, 0, 1) for the infinite viewer, else the unit vector from the vertex to the eye (0 for
+// a vertex at infinity).
+Vec3d spec_eye_vector(const LightingKey& key, const SpecVertexGeometry& g);
+
 // The terms of one vertex and face, from spec-mode derived state (derive<Arithmetic::Spec>).
 VertexTerms vertex_terms(const DerivedLighting<double>& derived, std::span<const MaterialPair> per_vertex_materials,
                          const LightingInput<double>& vertex, int face);
