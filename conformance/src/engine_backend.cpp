@@ -470,6 +470,7 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   // enable.c GL_COLOR_MATERIAL and light.c _mesa_ColorMaterial, when they change something:
   // FLUSH_VERTICES, then FLUSH_CURRENT (for glColorMaterial only while enabled), before the
   // tracked properties take the current colour.
+  bool pre_flushed = false;
   if (!m.inside_begin_end()) {
     const auto& cm = m.lighting().color_material;
     const bool toggles = (c.fn == Fn::Enable || c.fn == Fn::Disable) && u(0) == GL_COLOR_MATERIAL &&
@@ -482,6 +483,7 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
     if (toggles || switches) {
       vbo_flush();
       flush_current();
+      pre_flushed = true;
     }
   }
   const auto r = [&](int i) { return c.args[i].real; };
@@ -490,6 +492,9 @@ void EngineBackend<A>::call(const Call& c, const std::vector<ArrayDecl>& arrays)
   raster::DrawPath path = raster::DrawPath::Immediate;
   StateBefore before;
   vbo_before(c, arrays, &before);
+  // Their FLUSH_VERTICES came before the tracked properties took the colour: no second flush
+  // after the call, which would copy vbo's template over them again.
+  if (pre_flushed) before.lighting.reset();
   const GLError error_before = error_;
   error_ = GLError::NoError;
   // GL 2.1 2.7: glColor3 sets alpha to 1. Known reference defect color3-keeps-stale-alpha: with
