@@ -711,6 +711,15 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
   const bool flat = r.shade_model == GL_FLAT;
   // What llvmpipe's setup sees as flat: not a draw whose colour is a constant (color_constant).
   const bool setup_flat = flat && !d.color_constant;
+  // How fragments get their colour. A constant colour (unlit, no colour array, no colour in vbo's
+  // vertex format) is read by Mesa's fixed-function fragment program as the current colour itself
+  // (ff_fragment_shader.cpp get_source: STATE_CURRENT_ATTRIB when VARYING_BIT_COL0 is not among
+  // the inputs available), never interpolated: every fragment gets it exactly, as a flat colour
+  // does, where perspective interpolation of the same value at the corners would round it (a
+  // colour such as 0.1, 25.5 steps of 255, then lands on either side of the tie). GL 2.1 3.5.1
+  // interpolates, which gives the same colour up to that rounding.
+  RasterState shaded = r;
+  if (d.color_constant) shaded.shade_model = GL_FLAT;
   const std::array<uint32_t, 2> modes = pipe_polygon_modes(r);
   const bool unfilled = modes[0] != GL_FILL || modes[1] != GL_FILL;
   const DrawPath path = g.path;
@@ -735,8 +744,8 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
                              v[0].window.y == v[3].window.y && v[0].window.y == v[5].window.y &&
                              v[1].window.y == v[2].window.y && v[1].window.y == v[4].window.y;
       if (rectangle) {
-        triangle(r, v[0], v[1], v[2]);
-        triangle(r, v[3], v[4], v[5]);
+        triangle(shaded, v[0], v[1], v[2]);
+        triangle(shaded, v[3], v[4], v[5]);
       }
       return;
     }
@@ -760,16 +769,16 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
   const bool front_ccw = r.front_face == GL_CCW;
   for (Primitive p : prims) {
     if (p.count == 1) {
-      if (verts[p.v[0]].clipmask == 0) point(r, verts[p.v[0]]);  // clipped by its centre
+      if (verts[p.v[0]].clipmask == 0) point(shaded, verts[p.v[0]]);  // clipped by its centre
       continue;
     }
     if (p.count == 2) {
       if (pipeline && !clip_line<A>(verts, p, vp, flat)) continue;
-      line(r, verts[p.v[0]], verts[p.v[1]]);
+      line(shaded, verts[p.v[0]], verts[p.v[1]]);
       continue;
     }
     if (!pipeline) {
-      triangle(r, verts[p.v[0]], verts[p.v[1]], verts[p.v[2]]);
+      triangle(shaded, verts[p.v[0]], verts[p.v[1]], verts[p.v[2]]);
       continue;
     }
     for (const Primitive& t : clip_triangle<A>(verts, p, vp, flat)) {
@@ -782,11 +791,11 @@ void Rasterizer<A>::draw_segment(const ProcessedDraw<A>& d, const Segment& g, st
           continue;
       }
       if (!unfilled) {
-        triangle(r, v[0], v[1], v[2]);
+        triangle(shaded, v[0], v[1], v[2]);
         continue;
       }
       // With a polygon mode the draw module, not llvmpipe, does two-sided colour selection.
-      RasterState drawn = r;
+      RasterState drawn = shaded;
       drawn.two_side = false;
       // Polygon modes: the draw module chooses the back colours (float det), copies the
       // provoking colour for flat shading, then sends edges or vertices to line/point setup.
