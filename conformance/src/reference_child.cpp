@@ -306,6 +306,8 @@ class ColorSumBackend : public Backend {
       case Fn::Begin:
         if (c.args[0].integer >= 0 && c.args[0].integer <= GL_POLYGON) in_block_ = true;
         return;
+      case Fn::Clear:
+        return;  // the scene's clear would write its clear colour where no point lands (NaN)
       case Fn::DrawArrays:
       case Fn::DrawElements:
         array_draw(c, arrays);
@@ -343,22 +345,32 @@ class ColorSumBackend : public Backend {
     return on == GL_TRUE;
   }
 
-  // Draws one vertex through `emit` into the next free pixel.
+  // Draws one vertex through `emit` into the next free pixel: inside glBegin(GL_POINTS)/glEnd,
+  // or, for an array draw's vertex (`array`), as emit's own one-point array draw.
   template <class Emit>
-  void point(Emit emit) {
+  void point(Emit emit, bool array = false) {
     if (pending_ == std::size_t(kSide) * kSide) finish_draw();
     if (pending_ == 0) save_state();
     const int px = static_cast<int>(pending_ % kSide), py = static_cast<int>(pending_ / kSide);
     // clip = (tx * w_eye, ty * w_eye, 0, w_eye): the point lands on pixel (px, py) whatever its
-    // eye position (w_eye is 1 for the usual affine modelview and w = 1 vertices).
+    // eye position (w_eye is 1 for the usual affine modelview and w = 1 vertices). A projective
+    // modelview (gluPerspective on the modelview stack) can give w_eye < 0, which clipping
+    // removes: the point is drawn a second time through the negated matrix, clip = -(...), and
+    // exactly one of the two survives (neither for w_eye = 0, whose pixel stays NaN).
     const GLfloat tx = (2.0f * (px + 0.5f)) / kSide - 1.0f, ty = (2.0f * (py + 0.5f)) / kSide - 1.0f;
-    const GLfloat proj[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, tx, ty, 0, 1};
-    glMatrixMode(GL_PROJECTION);
-    glLoadMatrixf(proj);
-    glMatrixMode(GL_MODELVIEW);
-    glBegin(GL_POINTS);
-    emit();
-    glEnd();
+    for (const GLfloat sign : {1.0f, -1.0f}) {
+      const GLfloat proj[16] = {0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, sign * tx, sign * ty, 0, sign};
+      glMatrixMode(GL_PROJECTION);
+      glLoadMatrixf(proj);
+      glMatrixMode(GL_MODELVIEW);
+      if (array) {
+        emit();
+        continue;
+      }
+      glBegin(GL_POINTS);
+      emit();
+      glEnd();
+    }
     ++pending_;
   }
 
@@ -366,10 +378,10 @@ class ColorSumBackend : public Backend {
     if (!vertex_array_enabled()) return;
     const GLint count = static_cast<GLint>(c.args[c.fn == Fn::DrawArrays ? 2 : 1].integer);
     if (count < 0) return;
-    // glArrayElement updates the current normal and colour; a draw call does not: restore them.
-    GLfloat color[4], normal[3];
-    glGetFloatv(GL_CURRENT_COLOR, color);
-    glGetFloatv(GL_CURRENT_NORMAL, normal);
+    // Each vertex as a one-point array draw of its index: the same vertex program inputs as the
+    // scene's draw, and, like it, no change to the current colour and normal. (glArrayElement
+    // would set them, and under GL_COLOR_MATERIAL the tracked material with them, which the
+    // scene's own draw never does.)
     for (GLint k = 0; k < count; ++k) {
       GLint index;
       if (c.fn == Fn::DrawArrays) {
@@ -381,11 +393,9 @@ class ColorSumBackend : public Backend {
                 : type == GL_UNSIGNED_SHORT ? static_cast<const GLushort*>(p)[k]
                                             : static_cast<GLint>(static_cast<const GLuint*>(p)[k]);
       }
-      point([&] { glArrayElement(index); });
+      point([&] { glDrawArrays(GL_POINTS, index, 1); }, true);
     }
     finish_draw();
-    glColor4fv(color);
-    glNormal3fv(normal);
   }
 
   void save_state() {
@@ -405,6 +415,12 @@ class ColorSumBackend : public Backend {
       glDisable(cap);
     for (GLenum plane = GL_CLIP_PLANE0; plane <= GL_CLIP_PLANE5; ++plane) glDisable(plane);
     glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    // Flat: the point's colour reaches the fragment as the vertex gave it. Smooth, the pipe
+    // interpolates it perspective-correctly, (c / w) * w, which rounds by an ulp where the clip w
+    // is not 1 (glVertex4f, a projective modelview). Saved and restored by hand: glPopAttrib of
+    // GL_LIGHTING_BIT would also undo the scene's glMaterial calls made between the points.
+    glGetIntegerv(GL_SHADE_MODEL, &shade_model_);
+    glShadeModel(GL_FLAT);
   }
 
   void finish_draw() {
@@ -417,6 +433,7 @@ class ColorSumBackend : public Backend {
       std::memcpy(const_cast<GLfloat*>(px), nan, sizeof nan);  // unwritten pixels read as NaN
     }
     glPopAttrib();
+    glShadeModel(static_cast<GLenum>(shade_model_));
     glMatrixMode(GL_PROJECTION);
     glLoadMatrixf(projection_);
     glMatrixMode(static_cast<GLenum>(matrix_mode_));
@@ -428,6 +445,7 @@ class ColorSumBackend : public Backend {
   bool in_block_ = false;
   std::size_t pending_ = 0;
   GLint matrix_mode_ = GL_MODELVIEW;
+  GLint shade_model_ = GL_SMOOTH;
   GLfloat projection_[16];
 };
 
