@@ -79,7 +79,7 @@ add_executable(conformance_compiled_c
   compiled_c_test.cpp
   ${fl_cc_gen}/scene_table.cpp
   ${fl_cc_sources})
-target_include_directories(conformance_compiled_c PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(conformance_compiled_c PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/scenes/src)
 target_link_libraries(conformance_compiled_c PRIVATE
   fl_conformance fl_scenes fl_catch_main PkgConfig::OSMESA ${CMAKE_DL_LIBS})
 # The scenes as C99 exactly as the promise says (gcc -std=c99, not gnu99). An implicit declaration

@@ -7,7 +7,10 @@
 //    ends a frame;
 //  * the ten shapes issue exactly the GL calls freeglut 3.4 issues on its GL 1.1 client-array
 //    path, with the arrays fl::scenes' generator produces (glut_shapes.h documents the sequence;
-//    scenes/tests/freeglut_fidelity checks it against the real libglut).
+//    scenes/tests/freeglut_fidelity checks it against the real libglut);
+//  * gluPerspective, gluLookAt and gluOrtho2D make the GL calls GLU 9.0.2 makes, with the
+//    matrices the scene language computes for them (scenes/src/glu_matrices.h, held to libGLU's
+//    bits by a test), so that a scene's GLU calls need no libGLU and its libGL.
 //
 // glFlush and glFinish are GL functions, and the body calls them directly. This executable
 // defines them too: the static linker binds the generated C code's calls to these definitions,
@@ -28,6 +31,7 @@
 
 #include "compiled_scene.h"
 #include "fixedlight/scenes/glut_shapes.h"
+#include "glu_matrices.h"
 
 namespace fl::compiled_c {
 namespace {
@@ -265,6 +269,23 @@ void GLAPIENTRY glFlush(void) {
 void GLAPIENTRY glFinish(void) {
   fl::compiled_c::real_glFinish()();
   fl::compiled_c::end_frame("glFinish");
+}
+
+// ---- GLU's viewing calls ----
+
+void GLAPIENTRY gluPerspective(GLdouble fovy, GLdouble aspect, GLdouble zNear, GLdouble zFar) {
+  if (const auto m = fl::scenes::detail::glu_perspective_matrix(fovy, aspect, zNear, zFar)) glMultMatrixd(m->data());
+}
+
+void GLAPIENTRY gluLookAt(GLdouble eyeX, GLdouble eyeY, GLdouble eyeZ, GLdouble centerX, GLdouble centerY,
+                          GLdouble centerZ, GLdouble upX, GLdouble upY, GLdouble upZ) {
+  const auto m = fl::scenes::detail::glu_look_at_matrix(eyeX, eyeY, eyeZ, centerX, centerY, centerZ, upX, upY, upZ);
+  glMultMatrixf(m.data());
+  glTranslated(-eyeX, -eyeY, -eyeZ);
+}
+
+void GLAPIENTRY gluOrtho2D(GLdouble left, GLdouble right, GLdouble bottom, GLdouble top) {
+  glOrtho(left, right, bottom, top, -1.0, 1.0);
 }
 
 // ---- GLUT ----
