@@ -184,11 +184,11 @@ void classify_spec_outside(SceneComparison& c, DrawInputs& inputs) {
 // Whether every float-mode vertex outside tolerance has the pattern of two-sided-back-material-x-only:
 // a two-sided draw with a per-vertex back material, the position and red channel right, the other
 // channels wrong.
-bool float_outside_is_back_x_only(const SceneComparison& c, DrawInputs& inputs) {
-  if (c.float_diff.outside.empty() || !c.float_diff.structure_ok) return false;
-  const std::vector<uint32_t> conds = inputs.conditions(c.float_diff.outside);
+bool float_outside_is_back_x_only(const VertexDiff& d, DrawInputs& inputs) {
+  if (d.outside.empty() || !d.structure_ok) return false;
+  const std::vector<uint32_t> conds = inputs.conditions(d.outside);
   for (std::size_t k = 0; k < conds.size(); ++k) {
-    const VertexDiff::Outside& o = c.float_diff.outside[k];
+    const VertexDiff::Outside& o = d.outside[k];
     if (!o.colour_only || !o.red_within || !(conds[k] & lighting::kTwoSidedPerVertexBackMaterial)) return false;
   }
   return true;
@@ -387,6 +387,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     bool explains = false;
     bool structure_ok = false;
     uint64_t vertices_outside = 0;
+    double colour_difference = 0.0;  // summed over every compared vertex and channel
+    // Every vertex still outside has two-sided-back-material-x-only's signature, and the GL
+    // errors match: this variation's defect and that one together explain the difference.
+    bool rest_is_back_x_only = false;
+  };
+  const auto colour_difference = [](const VertexDiff& d) {
+    double sum = 0.0;
+    for (int q = kR; q <= kA; ++q) sum += d.stats[q].sum_abs;
+    return sum;
   };
   const auto try_variations = [&](uint32_t bits) {
     VariationTrial t;
@@ -396,7 +405,12 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     const VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
     t.structure_ok = q.structure_ok;
     t.vertices_outside = q.out_of_tolerance;
-    if (!q.pass()) return t;
+    t.colour_difference = colour_difference(q);
+    if (!q.pass()) {
+      t.rest_is_back_x_only = float_outside_is_back_x_only(q, draw_inputs) &&
+                              modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty();
+      return t;
+    }
     if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) return t;
     if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return t;
     if (!compare_pixels) {
@@ -412,33 +426,6 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     t.explains = std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
     return t;
   };
-  // The first registered defect, in the registry's order, whose variation for this driver
-  // explains the whole difference on its own; failing that, the first two together, among the
-  // variations that each remove some of the float mode's vertices outside tolerance (a scene can
-  // meet two defects at once, and the data shows no need for more).
-  const auto recognise = [&]() -> const KnownDefect* {
-    if (!float_side_differs) return nullptr;
-    std::vector<std::pair<const KnownDefect*, uint32_t>> helping;
-    for (const KnownDefect& d : known_defects()) {
-      const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
-      if (!v || (options.variations & v->bit) != 0) continue;
-      const VariationTrial t = try_variations(v->bit);
-      if (t.explains) return &d;
-      if (t.structure_ok && t.vertices_outside < c.float_diff.out_of_tolerance) helping.emplace_back(&d, v->bit);
-    }
-    if (!c.float_diff.structure_ok || c.float_diff.out_of_tolerance == 0) return nullptr;
-    for (std::size_t i = 0; i < helping.size(); ++i)
-      for (std::size_t j = i + 1; j < helping.size(); ++j)
-        if (try_variations(helping[i].second | helping[j].second).explains) {
-          c.second_defect = helping[j].first;
-          return helping[i].first;
-        }
-    return nullptr;
-  };
-  // The registered defect with a signature: where only the spec mode differs, every condition
-  // its vertices outside tolerance meet must belong to a defect for this driver; where the float
-  // mode differs, its vertices outside tolerance must all show two-sided-back-material-x-only's
-  // pattern (the pixels and colour sums follow from those colours, as for the listed scene).
   const auto defect_with_signature = [&](uint32_t bit) -> const KnownDefect* {
     const auto& all = known_defects();
     const auto it = std::find_if(all.begin(), all.end(), [&](const KnownDefect& d) {
@@ -446,10 +433,69 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     });
     return it == all.end() ? nullptr : &*it;
   };
+  // The first registered defect, in the registry's order, whose variation for this driver
+  // explains the whole difference on its own; failing that, the first two together (a scene can
+  // meet two defects at once, and the data shows no need for more). Pairs of the variations that
+  // each bring the float mode closer to the reference (fewer vertices outside tolerance or, as
+  // many outside, a smaller colour difference) are tried first, then every other pair: two
+  // defects on the same vertices can each change nothing alone (under a projective modelview,
+  // normal-matrix-4x4-inverse and vertex-w-not-divided each leave n.VP on the same side of 0).
+  const auto recognise = [&]() -> const KnownDefect* {
+    if (!float_side_differs) return nullptr;
+    std::vector<std::pair<const KnownDefect*, uint32_t>> helping, others;
+    const KnownDefect* with_signature = nullptr;
+    uint64_t with_signature_outside = 0;
+    // Only where the signature alone does not hold (the signature's own defect is named by it).
+    const bool base_is_back_x_only = float_outside_is_back_x_only(c.float_diff, draw_inputs);
+    for (const KnownDefect& d : known_defects()) {
+      const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
+      if (!v || (options.variations & v->bit) != 0) continue;
+      const VariationTrial t = try_variations(v->bit);
+      if (t.explains) return &d;
+      const bool closer = t.vertices_outside < c.float_diff.out_of_tolerance ||
+                          (t.vertices_outside == c.float_diff.out_of_tolerance &&
+                           t.colour_difference < colour_difference(c.float_diff));
+      (t.structure_ok && closer ? helping : others).emplace_back(&d, v->bit);
+      // The one leaving the fewest vertices to the signature, the first of equals.
+      if (t.rest_is_back_x_only && closer && !base_is_back_x_only &&
+          (!with_signature || t.vertices_outside < with_signature_outside)) {
+        with_signature = &d;
+        with_signature_outside = t.vertices_outside;
+      }
+    }
+    // A defect with a variation and two-sided-back-material-x-only (no variation: its wrong
+    // channels are stale registers) on the same vertices: the variation leaves exactly the
+    // signature's pattern (on its own the signature fails, the other defect moving red too).
+    if (with_signature) {
+      if (const KnownDefect* x_only = defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial)) {
+        c.second_defect = x_only;
+        c.second_by_signature = true;
+        c.spec_conditions |= lighting::kTwoSidedPerVertexBackMaterial;
+        return with_signature;
+      }
+    }
+    if (!c.float_diff.structure_ok || c.float_diff.out_of_tolerance == 0) return nullptr;
+    const std::size_t first_other = helping.size();
+    helping.insert(helping.end(), others.begin(), others.end());
+    for (const bool among_helping : {true, false})
+      for (std::size_t i = 0; i < helping.size(); ++i)
+        for (std::size_t j = i + 1; j < helping.size(); ++j) {
+          if ((j < first_other) != among_helping) continue;  // each pair once: helping pairs first
+          if (try_variations(helping[i].second | helping[j].second).explains) {
+            c.second_defect = helping[j].first;
+            return helping[i].first;
+          }
+        }
+    return nullptr;
+  };
+  // The registered defect with a signature: where only the spec mode differs, every condition
+  // its vertices outside tolerance meet must belong to a defect for this driver; where the float
+  // mode differs, its vertices outside tolerance must all show two-sided-back-material-x-only's
+  // pattern (the pixels and colour sums follow from those colours, as for the listed scene).
   const auto by_signature = [&]() -> const KnownDefect* {
     if (float_side_differs) {
       if (!c.error_mismatches.empty() || c.engine_frames != c.reference_frames) return nullptr;
-      if (!float_outside_is_back_x_only(c, draw_inputs)) return nullptr;
+      if (!float_outside_is_back_x_only(c.float_diff, draw_inputs)) return nullptr;
       c.spec_conditions = lighting::kTwoSidedPerVertexBackMaterial;
       return defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial);
     }
@@ -512,7 +558,12 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.defect_by_behaviour = true;
     c.verdict = Verdict::KnownDefect;
     const std::string driver(driver_name(options.driver));
-    if (c.second_defect)
+    if (c.second_defect && c.second_by_signature)
+      c.reason = fmt::format("{} and {}: {}; recognised by behaviour and signature: the engine with variation {} matches "
+                             "the reference except where {} (the second defect's signature; it has no variation)",
+                             d->id, c.second_defect->id, problems.front(), d->variation_for(driver)->name,
+                             lighting::describe_spec_conditions(lighting::kTwoSidedPerVertexBackMaterial));
+    else if (c.second_defect)
       c.reason = fmt::format("{} and {}: {}; recognised by their behaviour: the engine with variations {} and {} together "
                              "matches the reference (neither alone does)",
                              d->id, c.second_defect->id, problems.front(), d->variation_for(driver)->name,

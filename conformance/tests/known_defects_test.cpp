@@ -176,3 +176,60 @@ TEST_CASE("a scene meeting two known defects names both, when only their variati
     CHECK_THAT(c.reason, Catch::Contains("together matches the reference"));
   }
 }
+
+TEST_CASE("two defects that change nothing alone are found together", "[conformance][defects]") {
+  // A projective modelview with a positional light: the 4x4 normal matrix alone and the undivided
+  // eye vertex alone each leave n.VP on the wrong side of 0, so neither comes closer; only every
+  // pair tried finds them.
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c =
+        fc::compare_scene(fs::path(FL_CORPUS_DIR) / "projective_modelview_positional_light.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    REQUIRE(c.second_defect != nullptr);
+    const std::set<std::string> named{c.defect->id, c.second_defect->id};
+    CHECK(named == std::set<std::string>{"normal-matrix-4x4-inverse", "vertex-w-not-divided"});
+    CHECK_THAT(c.reason, Catch::Contains("neither alone does"));
+  }
+}
+
+TEST_CASE("glColorMaterial switching while enabled leaves vbo's copy owed until the draw", "[conformance][defects]") {
+  // light.c _mesa_ColorMaterial: FLUSH_VERTICES, then FLUSH_CURRENT and the update; the owed
+  // template copy brings the earlier glMaterial back at the draw, also after a redundant glEnable.
+  fc::CompareOptions o;
+  o.driver = fc::Driver::Softpipe;
+  o.attribute = false;
+  const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "color_material_switch_pending.scn", o);
+  INFO(c.reason);
+  CHECK(c.verdict == fc::Verdict::KnownDefect);
+  REQUIRE(c.defect != nullptr);
+  CHECK(c.defect->id == "color-material-enable-keeps-pending-material");
+  CHECK(c.second_defect == nullptr);
+  // The spec mode follows GL (the ambient tracks the colour): the first two frames' 6 vertices
+  // differ; in the third a glColor of a new colour makes Mesa's copy track it again.
+  CHECK(c.spec_diff.out_of_tolerance == 6);
+}
+
+TEST_CASE("a variation that leaves exactly a signature names both defects", "[conformance][defects]") {
+  // Shininess 0 under attenuation (a variation) and the two-sided back material's X-only
+  // products (a signature, no variation) on the same vertices.
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c =
+        fc::compare_scene(fs::path(FL_CORPUS_DIR) / "two_sided_back_material_attenuated.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    REQUIRE(c.second_defect != nullptr);
+    CHECK(c.second_defect->id == "two-sided-back-material-x-only");
+    CHECK(c.second_by_signature);
+    CHECK(c.defect->variation_for(std::string(fc::driver_name(driver))) != nullptr);
+    CHECK_THAT(c.reason, Catch::Contains("recognised by behaviour and signature"));
+  }
+}

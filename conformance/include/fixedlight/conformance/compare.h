@@ -93,8 +93,10 @@ struct SceneComparison {
   // that explains every spec-mode vertex outside tolerance, where the float mode matches.
   bool defect_by_signature = false;
   // A second defect recognised with the first: only the two variations together explain the
-  // difference (recognised by behaviour).
+  // difference (recognised by behaviour), or (second_by_signature) the first's variation leaves
+  // exactly the second's signature, a defect without a variation.
   const KnownDefect* second_defect = nullptr;
+  bool second_by_signature = false;
   // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
   // bits), and whether every one of them has one.
   uint32_t spec_conditions = 0;
