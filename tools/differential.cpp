@@ -356,7 +356,18 @@ std::string failure_kind(const std::string& reason) {
   return kind;
 }
 
-// A candidate is still an ordinary scene: every glBegin closed by a glEnd before the next one.
+
+// A private folder for the candidate scenes of one run.
+std::filesystem::path work_dir() {
+  const auto dir = std::filesystem::temp_directory_path() / fmt::format("fixedlight-differential-{}", getpid());
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+std::string generate_scene(uint64_t seed) { return Generator(seed).scene(); }
+
 bool balanced(const std::vector<std::string>& lines) {
   bool inside = false;
   for (const std::string& l : lines) {
@@ -371,56 +382,76 @@ bool balanced(const std::vector<std::string>& lines) {
   return !inside;
 }
 
-// A private folder for the candidate scenes of one run.
-std::filesystem::path work_dir() {
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("fixedlight-differential-{}", getpid());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-}  // namespace
-
-std::string generate_scene(uint64_t seed) { return Generator(seed).scene(); }
-
 std::vector<std::string> minimise_lines(const std::vector<std::string>& lines, const std::vector<bool>& fixed,
                                         const std::function<bool(const std::vector<std::string>&)>& still_fails,
                                         int budget) {
-  // The removable statements, by index into `lines`; ddmin over them.
-  std::vector<std::size_t> keep;
-  for (std::size_t i = 0; i < lines.size(); ++i)
-    if (!fixed[i]) keep.push_back(i);
-  auto text_of = [&](const std::vector<std::size_t>& kept) {
-    std::vector<bool> present(fixed);
-    for (std::size_t i : kept) present[i] = true;
+  // ddmin over units of removable lines (indices into `lines`), in two passes: first a
+  // glBegin..glEnd block counts as one unit, so that a primitive can go as a whole (deleting its
+  // glBegin or glEnd alone leaves the scene unbalanced, and ddmin's chunks rarely hold exactly
+  // both); then every line is its own unit, for the vertices inside the blocks that remain.
+  std::vector<bool> present(lines.size(), true);
+  auto text_of = [&](const std::vector<bool>& p) {
     std::vector<std::string> out;
     for (std::size_t i = 0; i < lines.size(); ++i)
-      if (present[i]) out.push_back(lines[i]);
+      if (p[i]) out.push_back(lines[i]);
     return out;
   };
-  std::size_t granularity = 2;
   int calls = 0;
-  while (keep.size() >= 2 && calls < budget) {
-    const std::size_t chunk = (keep.size() + granularity - 1) / granularity;
-    bool reduced = false;
-    for (std::size_t start = 0; start < keep.size() && calls < budget; start += chunk) {
-      // The complement of this chunk.
-      std::vector<std::size_t> complement;
-      for (std::size_t j = 0; j < keep.size(); ++j)
-        if (j < start || j >= start + chunk) complement.push_back(keep[j]);
-      ++calls;
-      if (still_fails(text_of(complement))) {
-        keep = complement;
-        granularity = std::max<std::size_t>(granularity - 1, 2);
-        reduced = true;
-        break;
+  auto ddmin = [&](std::vector<std::vector<std::size_t>> keep) {
+    std::size_t granularity = 2;
+    while (keep.size() >= 2 && calls < budget) {
+      const std::size_t chunk = (keep.size() + granularity - 1) / granularity;
+      bool reduced = false;
+      for (std::size_t start = 0; start < keep.size() && calls < budget; start += chunk) {
+        // The complement of this chunk.
+        std::vector<bool> candidate = present;
+        for (std::size_t j = start; j < std::min(keep.size(), start + chunk); ++j)
+          for (std::size_t i : keep[j]) candidate[i] = false;
+        ++calls;
+        if (still_fails(text_of(candidate))) {
+          present = candidate;
+          keep.erase(keep.begin() + static_cast<std::ptrdiff_t>(start),
+                     keep.begin() + static_cast<std::ptrdiff_t>(std::min(keep.size(), start + chunk)));
+          granularity = std::max<std::size_t>(granularity - 1, 2);
+          reduced = true;
+          break;
+        }
+      }
+      if (!reduced) {
+        if (granularity >= keep.size()) break;
+        granularity = std::min(keep.size(), granularity * 2);
       }
     }
-    if (!reduced) {
-      if (granularity >= keep.size()) break;
-      granularity = std::min(keep.size(), granularity * 2);
+    // ddmin stops at two units; a lone unit left may still go.
+    if (keep.size() == 1 && calls < budget) {
+      std::vector<bool> candidate = present;
+      for (std::size_t i : keep[0]) candidate[i] = false;
+      ++calls;
+      if (still_fails(text_of(candidate))) present = candidate;
     }
+  };
+  std::vector<std::vector<std::size_t>> blocks;
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    if (fixed[i]) continue;
+    if (lines[i].rfind("glBegin(", 0) == 0) {
+      std::vector<std::size_t> block{i};
+      std::size_t j = i + 1;
+      while (j < lines.size() && lines[j].rfind("glEnd(", 0) != 0 && lines[j].rfind("glBegin(", 0) != 0) block.push_back(j++);
+      if (j < lines.size() && lines[j].rfind("glEnd(", 0) == 0) {
+        block.push_back(j);
+        blocks.push_back(std::move(block));
+        i = j;
+        continue;
+      }
+    }
+    blocks.push_back({i});
   }
-  return text_of(keep);
+  if (blocks.size() < static_cast<std::size_t>(std::count(fixed.begin(), fixed.end(), false))) ddmin(blocks);
+  std::vector<std::vector<std::size_t>> singles;
+  for (std::size_t i = 0; i < lines.size(); ++i)
+    if (!fixed[i] && present[i]) singles.push_back({i});
+  ddmin(singles);
+  return text_of(present);
 }
 
 DifferentialSummary run_differential(const DifferentialOptions& options,

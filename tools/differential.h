@@ -20,10 +20,14 @@ namespace fl::tools {
 // per line, so that a reproducer can be cut line by line.
 std::string generate_scene(uint64_t seed);
 
+// Whether every glBegin of the statement lines is closed by a glEnd before the next glBegin:
+// a cut-down candidate is still an ordinary scene.
+bool balanced(const std::vector<std::string>& lines);
+
 // Delta debugging (Zeller's ddmin) over the statement lines of `lines` that are not `fixed`:
 // the smallest subset found, in order, for which `still_fails` holds. `still_fails` is called on
 // candidate texts only (never on the input, which the caller knows fails); `budget` bounds the
-// number of calls.
+// number of calls. A glBegin..glEnd block is first tried as one unit, then every line alone.
 std::vector<std::string> minimise_lines(const std::vector<std::string>& lines, const std::vector<bool>& fixed,
                                         const std::function<bool(const std::vector<std::string>&)>& still_fails,
                                         int budget = 400);

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -84,4 +85,23 @@ TEST_CASE("the minimiser keeps exactly the statements a failure needs", "[tools]
   const auto early = ft::minimise_lines(lines, fixed, [&](const std::vector<std::string>& c) { return ++calls, fails(c); }, 3);
   CHECK(calls <= 3);
   CHECK(fails(early));
+}
+
+TEST_CASE("the minimiser removes a glBegin/glEnd block whole and keeps the scene balanced", "[tools][random]") {
+  // An empty primitive and a primitive of three vertices, among statements; the failure needs
+  // "glLight x;" and the second vertex only, inside a balanced primitive.
+  const std::vector<std::string> lines{"glutInitWindowSize(8, 8);", "glEnable(a);", "glBegin(GL_POINTS);",
+                                       "glEnd();", "glLight x;", "glBegin(GL_LINES);", "glVertex v1;",
+                                       "glVertex v2;", "glVertex v3;", "glEnd();", "glDisable(b);"};
+  std::vector<bool> fixed(lines.size(), false);
+  fixed[0] = true;
+  auto fails = [&](const std::vector<std::string>& c) {
+    if (!ft::balanced(c)) return false;
+    const bool light = std::find(c.begin(), c.end(), "glLight x;") != c.end();
+    const bool vertex = std::find(c.begin(), c.end(), "glVertex v2;") != c.end();
+    return light && vertex;
+  };
+  const auto cut = ft::minimise_lines(lines, fixed, fails);
+  CHECK(cut == std::vector<std::string>{"glutInitWindowSize(8, 8);", "glLight x;", "glBegin(GL_LINES);",
+                                        "glVertex v2;", "glEnd();"});
 }
