@@ -460,11 +460,15 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
   DifferentialSummary summary;
   const auto dir = work_dir();
   int candidate = 0;
+  // One serving reference child per driver for the whole run: every scene and every minimiser
+  // candidate would otherwise start its own.
+  conformance::ReferenceServer llvmpipe(conformance::Driver::Llvmpipe), softpipe(conformance::Driver::Softpipe);
   auto compare_text = [&](const std::string& text, conformance::Driver driver, const std::string& name) {
     const auto file = dir / name;
     conformance::write_file_atomically(file, text);
     conformance::CompareOptions o;
     o.driver = driver;
+    o.reference_server = driver == conformance::Driver::Llvmpipe ? &llvmpipe : &softpipe;
     o.attribute = false;
     o.time_limit_seconds = options.time_limit_seconds;
     return conformance::compare_scene(file, o);

@@ -244,7 +244,10 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
   ReferenceOptions ro;
   ro.driver = options.driver;
   ro.time_limit_seconds = options.time_limit_seconds;
-  return compare_with_reference(scene_file, scene, run_reference(scene_file, ro), options);
+  ReferenceServer* server = options.reference_server;
+  const ReferenceRun ref = server && server->driver() == options.driver ? server->run(scene_file, ro)
+                                                                          : run_reference(scene_file, ro);
+  return compare_with_reference(scene_file, scene, ref, options);
 }
 
 SceneComparison compare_with_reference(const std::filesystem::path& scene_file, const scenes::Scene& scene,

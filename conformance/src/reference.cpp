@@ -5,11 +5,13 @@
 #include <poll.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <GL/gl.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <cstring>
@@ -115,6 +117,73 @@ std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>
   return items;
 }
 
+namespace {
+
+// Starts the reference executable with `args` (after its path) in the driver's environment,
+// with `fa`'s descriptors; the pid, or -1 with `message` set.
+pid_t spawn_child(const std::vector<std::string>& args_after_exe, Driver driver, posix_spawn_file_actions_t* fa,
+                  std::string* message) {
+  const std::string exe = reference_executable();
+  std::vector<std::string> args = {exe};
+  args.insert(args.end(), args_after_exe.begin(), args_after_exe.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<std::string> env = child_environment(driver);
+  std::vector<char*> envp;
+  for (auto& e : env) envp.push_back(e.data());
+  envp.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), fa, nullptr, argv.data(), envp.data());
+  if (rc != 0) {
+    *message = "cannot start the reference executable " + exe + ": " + std::strerror(rc);
+    return -1;
+  }
+  return pid;
+}
+
+// The child's result (the wire format of reference_child.cpp) into `run`; `status` is the
+// child's wait status, for the message of a result that does not parse (-1 when it still runs).
+void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run) {
+  try {
+    wire::Reader r(bytes);
+    if (r.pod<uint32_t>() != 0x46524546) throw std::runtime_error("not a reference result");
+    run.status = static_cast<ReferenceRun::Status>(r.pod<uint32_t>());
+    run.message = r.str();
+    if (run.status != ReferenceRun::Status::Ok) return;
+    run.renderer = r.str();
+    run.version = r.str();
+    for (uint32_t e : r.vec<uint32_t>()) run.errors.push_back(static_cast<GLError>(e));
+    const std::vector<float> fb = r.vec<float>();
+    std::string error;
+    run.feedback = parse_feedback(fb, &error);
+    if (!error.empty()) {
+      run.status = ReferenceRun::Status::Failed;
+      run.message = error;
+      return;
+    }
+    const uint32_t frames = r.pod<uint32_t>();
+    for (uint32_t k = 0; k < frames; ++k) {
+      Frame f;
+      f.width = r.pod<int32_t>();
+      f.height = r.pod<int32_t>();
+      f.rgba = r.vec<uint8_t>();
+      f.depth = r.vec<uint32_t>();
+      run.frames.push_back(std::move(f));
+    }
+    const std::vector<float> sums = r.vec<float>();
+    for (std::size_t k = 0; k + 3 < sums.size(); k += 4)
+      run.color_sums.push_back({sums[k], sums[k + 1], sums[k + 2], sums[k + 3]});
+    run.frame_seconds = r.vec<double>();
+  } catch (const std::exception& e) {
+    run.status = ReferenceRun::Status::Failed;
+    run.message = std::string("reading the reference result: ") + e.what() +
+                  (status >= 0 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")" : "");
+  }
+}
+
+}  // namespace
+
 ReferenceRun run_reference(const std::filesystem::path& scene_file, const ReferenceOptions& options) {
   ReferenceRun run;
   const auto start = std::chrono::steady_clock::now();
@@ -130,28 +199,18 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&fa, out[0]);
   posix_spawn_file_actions_addclose(&fa, out[1]);
-  const std::string exe = reference_executable();
-  std::vector<std::string> args = {exe, scene_file.string()};
+  std::vector<std::string> args = {scene_file.string()};
   if (!options.feedback) args.push_back("--no-feedback");
   if (!options.frames) args.push_back("--no-frames");
   if (options.bench_repeats > 0) {
     args.push_back("--bench");
     args.push_back(std::to_string(options.bench_repeats));
   }
-  std::vector<char*> argv;
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<std::string> env = child_environment(options.driver);
-  std::vector<char*> envp;
-  for (auto& e : env) envp.push_back(e.data());
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), &fa, nullptr, argv.data(), envp.data());
+  const pid_t pid = spawn_child(args, options.driver, &fa, &run.message);
   posix_spawn_file_actions_destroy(&fa);
   close(out[1]);
-  if (rc != 0) {
+  if (pid < 0) {
     close(out[0]);
-    run.message = "cannot start the reference executable " + exe + ": " + std::strerror(rc);
     return run;
   }
 
@@ -191,41 +250,135 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
                   strsignal(WTERMSIG(status)) + ")";
     return run;
   }
-  try {
-    wire::Reader r(bytes);
-    if (r.pod<uint32_t>() != 0x46524546) throw std::runtime_error("not a reference result");
-    run.status = static_cast<ReferenceRun::Status>(r.pod<uint32_t>());
-    run.message = r.str();
-    if (run.status != ReferenceRun::Status::Ok) return run;
-    run.renderer = r.str();
-    run.version = r.str();
-    for (uint32_t e : r.vec<uint32_t>()) run.errors.push_back(static_cast<GLError>(e));
-    const std::vector<float> fb = r.vec<float>();
-    std::string error;
-    run.feedback = parse_feedback(fb, &error);
-    if (!error.empty()) {
-      run.status = ReferenceRun::Status::Failed;
-      run.message = error;
+  parse_result(bytes, status, run);
+  return run;
+}
+
+// ---- ReferenceServer ------------------------------------------------------------------------
+
+ReferenceServer::~ReferenceServer() {
+  int status = 0;
+  stop(false, &status);
+}
+
+bool ReferenceServer::start(std::string* message) {
+  int sv[2];
+  if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, sv) != 0) {
+    *message = std::string("socketpair: ") + std::strerror(errno);
+    return false;
+  }
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_adddup2(&fa, sv[1], STDIN_FILENO);
+  posix_spawn_file_actions_adddup2(&fa, sv[1], STDOUT_FILENO);
+  const pid_t pid = spawn_child({"--serve"}, driver_, &fa, message);
+  posix_spawn_file_actions_destroy(&fa);
+  close(sv[1]);
+  if (pid < 0) {
+    close(sv[0]);
+    return false;
+  }
+  pid_ = pid;
+  socket_ = sv[0];
+  ++started_;
+  return true;
+}
+
+void ReferenceServer::stop(bool kill_it, int* status) {
+  *status = -1;
+  if (pid_ < 0) return;
+  if (kill_it) kill(pid_, SIGKILL);
+  close(socket_);  // end of the requests: a serving child exits
+  socket_ = -1;
+  while (waitpid(pid_, status, 0) < 0 && errno == EINTR) {
+  }
+  pid_ = -1;
+}
+
+ReferenceRun ReferenceServer::run(const std::filesystem::path& scene_file, const ReferenceOptions& options) {
+  ReferenceRun run;
+  const auto start_time = std::chrono::steady_clock::now();
+  ++scenes_;
+  if (pid_ < 0 && !start(&run.message)) return run;
+  // The request. MSG_NOSIGNAL: a child that died must not take this process down with SIGPIPE.
+  const std::string path = scene_file.string();
+  wire::Writer req;
+  req.pod<uint32_t>(wire::kRequestMagic);
+  req.pod<uint32_t>((options.feedback ? wire::kRequestFeedback : 0u) | (options.frames ? wire::kRequestFrames : 0u));
+  req.pod<int32_t>(options.bench_repeats);
+  req.str(path);
+  const auto& rb = req.bytes();
+  int status = -1;
+  for (std::size_t done = 0; done < rb.size();) {
+    const ssize_t k = send(socket_, rb.data() + done, rb.size() - done, MSG_NOSIGNAL);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) {
+      stop(true, &status);
+      run.status = ReferenceRun::Status::Crashed;
+      run.message = "the reference child stopped reading requests";
       return run;
     }
-    const uint32_t frames = r.pod<uint32_t>();
-    for (uint32_t k = 0; k < frames; ++k) {
-      Frame f;
-      f.width = r.pod<int32_t>();
-      f.height = r.pod<int32_t>();
-      f.rgba = r.vec<uint8_t>();
-      f.depth = r.vec<uint32_t>();
-      run.frames.push_back(std::move(f));
-    }
-    const std::vector<float> sums = r.vec<float>();
-    for (std::size_t k = 0; k + 3 < sums.size(); k += 4)
-      run.color_sums.push_back({sums[k], sums[k + 1], sums[k + 2], sums[k + 3]});
-    run.frame_seconds = r.vec<double>();
-  } catch (const std::exception& e) {
-    run.status = ReferenceRun::Status::Failed;
-    run.message = std::string("reading the reference result: ") + e.what() +
-                  (WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")" : "");
+    done += static_cast<std::size_t>(k);
   }
+  // The answer: uint64 length, then the result, within the time limit.
+  std::vector<char> bytes;
+  uint64_t length = 0;
+  bool have_length = false, timed_out = false, closed = false;
+  char chunk[1 << 16];
+  std::vector<char> head;
+  for (;;) {
+    if (have_length && bytes.size() >= length) break;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+    const double left = options.time_limit_seconds - elapsed;
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd pfd{socket_, POLLIN, 0};
+    const int pr = poll(&pfd, 1, static_cast<int>(left * 1000.0) + 1);
+    if (pr < 0 && errno == EINTR) continue;
+    if (pr <= 0) continue;
+    const std::size_t want = !have_length ? sizeof length - head.size()
+                                          : std::min<uint64_t>(sizeof chunk, length - bytes.size());
+    const ssize_t k = read(socket_, chunk, want);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) {
+      closed = true;
+      break;
+    }
+    if (!have_length) {
+      head.insert(head.end(), chunk, chunk + k);
+      if (head.size() == sizeof length) {
+        std::memcpy(&length, head.data(), sizeof length);
+        have_length = true;
+        bytes.reserve(std::min<uint64_t>(length, uint64_t(1) << 24));  // grows as it comes
+      }
+    } else {
+      bytes.insert(bytes.end(), chunk, chunk + k);
+    }
+  }
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
+  if (timed_out) {
+    stop(true, &status);
+    run.status = ReferenceRun::Status::TimedOut;
+    run.message = "the reference did not finish within " + std::to_string(options.time_limit_seconds) + " s";
+    return run;
+  }
+  if (closed) {
+    stop(false, &status);
+    if (status >= 0 && WIFSIGNALED(status)) {
+      run.status = ReferenceRun::Status::Crashed;
+      run.message = std::string("the reference crashed: signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                    strsignal(WTERMSIG(status)) + ")";
+    } else {
+      run.status = ReferenceRun::Status::Failed;
+      run.message = "the reference child ended before answering" +
+                    (status >= 0 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")"
+                                                      : std::string());
+    }
+    return run;
+  }
+  parse_result(bytes, -1, run);
   return run;
 }
 

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <cstdio>
@@ -499,24 +500,17 @@ void put_header(wire::Writer& w, ReferenceRun::Status st, const std::string& mes
 
 }  // namespace
 
-int reference_child_main(int argc, char** argv) {
-  std::string path;
-  bool want_feedback = true, want_frames = true;
-  int bench_repeats = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--bench" && i + 1 < argc) bench_repeats = std::max(0, std::atoi(argv[++i]));
-    else if (a == "--no-feedback") want_feedback = false;
-    else if (a == "--no-frames") want_frames = false;
-    else path = a;
-  }
+namespace {
+
+// One scene, replayed as the options ask: the whole result in the wire format.
+wire::Writer run_scene(const std::string& path, bool want_feedback, bool want_frames, int bench_repeats) {
   wire::Writer w;
   scenes::Scene scene;
   try {
     scene = scenes::load_scene(path);
   } catch (const std::exception& e) {
     put_header(w, ReferenceRun::Status::BadInput, e.what());
-    return write_result(w);
+    return w;
   }
 
   std::string renderer, version;
@@ -531,7 +525,7 @@ int reference_child_main(int argc, char** argv) {
     Context c(scene);
     if (!c.ok) {
       put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
-      return write_result(w);
+      return w;
     }
     renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
     version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
@@ -549,7 +543,7 @@ int reference_child_main(int argc, char** argv) {
     Context c(scene);
     if (!c.ok) {
       put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
-      return write_result(w);
+      return w;
     }
     if (renderer.empty()) {
       renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -572,7 +566,7 @@ int reference_child_main(int argc, char** argv) {
       Context c(scene);
       if (!c.ok) {
         put_header(w, ReferenceRun::Status::Failed, "OSMesa context creation failed");
-        return write_result(w);
+        return w;
       }
       // Unclamped colours: the vertex diff compares what lighting computed, not its clamp.
       auto clamp = reinterpret_cast<ClampColorFn>(OSMesaGetProcAddress("glClampColor"));
@@ -630,7 +624,72 @@ int reference_child_main(int argc, char** argv) {
   }
   w.vec(color_sums);
   w.vec(frame_seconds);
-  return write_result(w);
+  return w;
+}
+
+bool read_exact(int fd, void* to, std::size_t n) {
+  auto* p = static_cast<char*>(to);
+  while (n > 0) {
+    const ssize_t k = ::read(fd, p, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+bool write_exact(int fd, const void* from, std::size_t n) {
+  const auto* p = static_cast<const char*>(from);
+  while (n > 0) {
+    const ssize_t k = ::write(fd, p, n);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return false;
+    p += k;
+    n -= static_cast<std::size_t>(k);
+  }
+  return true;
+}
+
+// --serve: one process for many scenes (ReferenceServer). Requests on stdin, each
+// kRequestMagic, uint32 flags (kRequestFeedback, kRequestFrames), int32 bench repeats, uint64
+// path length, the path; each answered on stdout by uint64 length and the result as a one-shot
+// run writes it. Every scene gets fresh contexts; the driver's screen, loaded once, is what is
+// shared. Returns 0 at the end of the requests.
+int serve() {
+  for (;;) {
+    uint32_t magic = 0, flags = 0;
+    int32_t bench = 0;
+    uint64_t length = 0;
+    if (!read_exact(STDIN_FILENO, &magic, sizeof magic)) return 0;  // the parent is done
+    if (magic != wire::kRequestMagic || !read_exact(STDIN_FILENO, &flags, sizeof flags) ||
+        !read_exact(STDIN_FILENO, &bench, sizeof bench) || !read_exact(STDIN_FILENO, &length, sizeof length) ||
+        length > 65536)
+      return 4;  // not a request: nothing more can be read in step
+    std::string path(length, '\0');
+    if (!read_exact(STDIN_FILENO, path.data(), length)) return 4;
+    const wire::Writer w = run_scene(path, (flags & wire::kRequestFeedback) != 0, (flags & wire::kRequestFrames) != 0, bench);
+    const uint64_t size = w.bytes().size();
+    if (!write_exact(STDOUT_FILENO, &size, sizeof size) || !write_exact(STDOUT_FILENO, w.bytes().data(), size)) return 3;
+  }
+}
+
+}  // namespace
+
+int reference_child_main(int argc, char** argv) {
+  std::string path;
+  bool want_feedback = true, want_frames = true, serving = false;
+  int bench_repeats = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--bench" && i + 1 < argc) bench_repeats = std::max(0, std::atoi(argv[++i]));
+    else if (a == "--no-feedback") want_feedback = false;
+    else if (a == "--no-frames") want_frames = false;
+    else if (a == "--serve") serving = true;
+    else path = a;
+  }
+  if (serving) return serve();
+  return write_result(run_scene(path, want_feedback, want_frames, bench_repeats));
 }
 
 }  // namespace fl::conformance

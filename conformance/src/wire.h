@@ -11,6 +11,12 @@
 
 namespace fl::conformance::wire {
 
+// A request to a serving reference child (fl-reference --serve, ReferenceServer): this magic,
+// uint32 flags, int32 bench repeats, uint64 path length, the path.
+inline constexpr uint32_t kRequestMagic = 0x51455246;  // "FREQ"
+inline constexpr uint32_t kRequestFeedback = 1u << 0;
+inline constexpr uint32_t kRequestFrames = 1u << 1;
+
 class Writer {
  public:
   template <class T>

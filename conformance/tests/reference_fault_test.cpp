@@ -113,3 +113,69 @@ TEST_CASE("the runner carries on past a crashing reference and reports every sce
   }
   CHECK_FALSE(s.ok());
 }
+
+TEST_CASE("a serving reference child answers many scenes as one-shot children do", "[conformance][fault]") {
+  // One process for every scene, and the same results, frames and feedback included.
+  fc::ReferenceServer server(fc::Driver::Llvmpipe);
+  for (const char* name : {"lecture_light.scn", "prim_triangles.scn", "lecture_light.scn", "error_begin_end.scn"}) {
+    const fs::path scene = fs::path(FL_CORPUS_DIR) / name;
+    const fc::ReferenceRun served = server.run(scene, {});
+    const fc::ReferenceRun alone = fc::run_reference(scene, {});
+    INFO(name << ": " << served.message);
+    REQUIRE(served.status == fc::ReferenceRun::Status::Ok);
+    CHECK(served.renderer == alone.renderer);
+    CHECK(served.errors == alone.errors);
+    REQUIRE(served.frames.size() == alone.frames.size());
+    for (std::size_t k = 0; k < served.frames.size(); ++k) {
+      CHECK(served.frames[k].rgba == alone.frames[k].rgba);
+      CHECK(served.frames[k].depth == alone.frames[k].depth);
+    }
+    REQUIRE(served.feedback.size() == alone.feedback.size());
+    for (std::size_t k = 0; k < served.feedback.size(); ++k) {
+      REQUIRE(served.feedback[k].count == alone.feedback[k].count);
+      for (int v = 0; v < served.feedback[k].count; ++v) {
+        CHECK(served.feedback[k].v[v].window.x == alone.feedback[k].v[v].window.x);
+        CHECK(served.feedback[k].v[v].color.x == alone.feedback[k].v[v].color.x);
+      }
+    }
+  }
+  CHECK(server.children_started() == 1);
+  CHECK(server.scenes_run() == 4);
+  // A scene the child cannot read is that scene's bad input; the child goes on serving.
+  const fc::ReferenceRun missing = server.run("/nonexistent/scene.scn", {});
+  CHECK(missing.status == fc::ReferenceRun::Status::BadInput);
+  CHECK(server.run(kScene, {}).status == fc::ReferenceRun::Status::Ok);
+  CHECK(server.children_started() == 1);
+}
+
+TEST_CASE("a serving reference child that crashes or hangs is replaced for the next scene", "[conformance][fault]") {
+  {
+    FakeReference crash("kill -SEGV $$");
+    fc::ReferenceServer server(fc::Driver::Llvmpipe);
+    for (int k = 0; k < 2; ++k) {
+      const fc::ReferenceRun run = server.run(kScene, {});
+      CHECK(run.status == fc::ReferenceRun::Status::Crashed);
+    }
+    CHECK(server.children_started() == 2);
+  }
+  {
+    FakeReference hang("exec sleep 60");
+    fc::ReferenceServer server(fc::Driver::Llvmpipe);
+    fc::ReferenceOptions o;
+    o.time_limit_seconds = 0.5;
+    const auto start = std::chrono::steady_clock::now();
+    for (int k = 0; k < 2; ++k) CHECK(server.run(kScene, o).status == fc::ReferenceRun::Status::TimedOut);
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    CHECK(seconds < 10.0);
+    CHECK(server.children_started() == 2);
+  }
+  {
+    // Garbage instead of a length and a result: not readable, reported, the child replaced.
+    FakeReference garbage("head -c 20 /dev/urandom; exec sleep 60");
+    fc::ReferenceServer server(fc::Driver::Llvmpipe);
+    fc::ReferenceOptions o;
+    o.time_limit_seconds = 1.0;
+    const fc::ReferenceRun run = server.run(kScene, o);
+    CHECK(run.status != fc::ReferenceRun::Status::Ok);
+  }
+}

@@ -37,6 +37,9 @@ struct CompareOptions {
   // A difference in a scene that is not listed for a known defect: try each registered
   // variation for the driver, and name the defect whose variation makes the engine match.
   bool recognise_defects = true;
+  // Run the reference through this serving child (of the same driver) instead of a child per
+  // scene: for callers that compare many scenes on one thread (random, stress).
+  ReferenceServer* reference_server = nullptr;
 };
 
 enum class Verdict { Pass, Fail, KnownDefect, Error };

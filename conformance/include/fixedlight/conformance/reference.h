@@ -49,6 +49,36 @@ struct ReferenceRun {
 // Runs the scene file through OSMesa in a child process (the fl-reference executable).
 ReferenceRun run_reference(const std::filesystem::path& scene_file, const ReferenceOptions& options);
 
+// One reference child for many scenes (fl-reference --serve): the process start and the
+// driver's screen are paid once, not per scene, which is what made every sampled stress case
+// and every minimiser candidate cost a fifth of a second (llvmpipe) to most of a second
+// (softpipe). Every scene still gets fresh contexts in the child. A child that crashes, hangs
+// past the time limit or sends something unreadable is killed; that scene is reported as
+// run_reference would report it, and the next scene starts a new child. Not thread-safe: one
+// per thread.
+class ReferenceServer {
+ public:
+  explicit ReferenceServer(Driver driver) : driver_(driver) {}
+  ReferenceServer(const ReferenceServer&) = delete;
+  ReferenceServer& operator=(const ReferenceServer&) = delete;
+  ~ReferenceServer();
+
+  Driver driver() const { return driver_; }
+  // As run_reference, through this server's child (options.driver must be driver()).
+  ReferenceRun run(const std::filesystem::path& scene_file, const ReferenceOptions& options);
+  uint64_t children_started() const { return started_; }
+  uint64_t scenes_run() const { return scenes_; }
+
+ private:
+  bool start(std::string* message);
+  void stop(bool kill_it, int* status);
+
+  Driver driver_;
+  int pid_ = -1;
+  int socket_ = -1;  // our end of the child's stdin and stdout
+  uint64_t started_ = 0, scenes_ = 0;
+};
+
 // Parses a GL_3D_COLOR feedback buffer into items (markers, points, lines, polygons).
 std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>& buffer,
                                                         std::string* error);
