@@ -438,9 +438,8 @@ int run_stress(const StressArgs& a) {
   const bool terminal = isatty(STDERR_FILENO) != 0;
   fc::StressReport r;
   try {
-    r = fc::run_stress(o, [&](int done, const fc::StressReport& so_far) {
-      if (terminal && (done % 25 == 0 || done == o.cases))
-        std::cerr << fmt::format("\r\033[Kstress: {} cases, {} failures", done, so_far.failures.size()) << std::flush;
+    r = fc::run_stress(o, [&](int done, std::size_t failures) {
+      if (terminal) std::cerr << fmt::format("\r\033[Kstress: {} cases, {} failures", done, failures) << std::flush;
     });
   } catch (const std::exception& e) {
     std::cerr << (terminal ? "\n" : "") << "fixedlight stress: " << e.what() << "\n";
@@ -613,6 +612,8 @@ int main(int argc, char** argv) {
   stress->add_option("--osmesa-every", stress_args.options.osmesa_every,
                      "Also compare every N-th case with OSMesa softpipe (default 50; 0: never)")
       ->check(CLI::Range(0, 100000000));
+  stress->add_option("--threads", stress_args.options.threads, "Worker threads (default: one per core)")
+      ->check(CLI::Range(0, 256));
   stress->add_option("--json", stress_args.json, "Write the figures and failures as JSON to this file");
   stress->add_option("--out", stress_args.out, "Write each failing case as a scene file into this folder");
 

@@ -4,13 +4,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cfloat>
 #include <chrono>
 #include <cmath>
 #include <cstring>
 #include <fstream>
+#include <exception>
 #include <optional>
 #include <random>
+#include <thread>
 
 #include <fmt/format.h>
 
@@ -364,7 +367,8 @@ EngineOptions checker_options(bool fast) {
 
 }  // namespace
 
-void check_stress_scene(const scenes::Scene& scene, const StressCase* generated, int index, StressReport& report) {
+void check_stress_scene(const scenes::Scene& scene, const StressCase* generated, int index, StressReport& report,
+                        int thread_check_every) {
   auto fail = [&](const std::string& invariant, const std::string& detail, std::size_t vertex = SIZE_MAX) {
     report.failures.push_back({index, invariant, detail, vertex == SIZE_MAX ? -1 : int(vertex), {}});
   };
@@ -410,9 +414,10 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
       }
     }
 
-    // Thread count: every 50th case, the draw's vertices repeated past the kernel's threading
-    // threshold, lit by the fast kernel on one thread and on two, and by the generic path.
-    if (index % 50 == 0 && !in_f.vertices.empty() && lighting::uses_fast_kernel(dk.lighting_inputs->derived)) {
+    // Thread count: every thread_check_every-th case, the draw's vertices repeated past the
+    // kernel's threading threshold, lit by the fast kernel on one thread and on two, and by the
+    // generic path.
+    if (thread_check_every > 0 && index % thread_check_every == 0 && !in_f.vertices.empty() && lighting::uses_fast_kernel(dk.lighting_inputs->derived)) {
       constexpr std::size_t kMany = 40000;  // above twice the fast kernel's 16384 per thread
       std::vector<lighting::LightingInput<float>> many(kMany);
       for (std::size_t i = 0; i < kMany; ++i) many[i] = in_f.vertices[i % in_f.vertices.size()];
@@ -601,74 +606,172 @@ void check_stress_file(const std::filesystem::path& file, StressReport& report) 
   check_stress_scene(scene, &c, 0, report);
 }
 
-StressReport run_stress(const StressOptions& options, const std::function<void(int, const StressReport&)>& progress) {
+namespace {
+
+// Case i of the run: generated, checked, sampled through the reference, and written out where it
+// fails.
+void run_stress_case(const StressOptions& options, int i, int thread_check_every, const std::filesystem::path& work,
+                     ReferenceServer& server, StressReport& r) {
+  const StressCase c = make_stress_case(options.seed, i);
+  ++r.cases;
+  r.extreme_cases += c.extreme ? 1 : 0;
+  const std::size_t before = r.failures.size();
+  try {
+    const scenes::Scene scene = scenes::parse_scene(c.scene_text(), fmt::format("stress-{}-{}.scn", options.seed, i));
+    check_stress_scene(scene, &c, i, r, thread_check_every);
+  } catch (const scenes::ParseError& e) {
+    // The generator wrote something the scene language refuses: a bug of the generator, kept.
+    r.failures.push_back({i, "generator", e.what(), -1, {}});
+  }
+
+  if (options.osmesa_every > 0 && i % options.osmesa_every == 0) {
+    std::filesystem::create_directories(work);
+    const std::filesystem::path file = work / fmt::format("stress-{}-{}.scn", options.seed, i);
+    write_file_atomically(file, c.scene_text());
+    CompareOptions co;
+    co.driver = Driver::Softpipe;
+    co.attribute = false;
+    co.reference_server = &server;
+    const SceneComparison cmp = compare_scene(file, co);
+    ++r.osmesa_cases;
+    if (cmp.verdict == Verdict::Error)
+      r.failures.push_back({i, "osmesa", "the reference run failed: " + cmp.reason, -1, {}});
+    else if (cmp.float_diff.vertices > 0)
+      r.osmesa_max_difference = std::max(r.osmesa_max_difference, figures(cmp).max_vertex_error);
+    // Against softpipe the float mode is exact (tolerance.h kColorUlpsSoftpipe) except where
+    // the reference departs from the spec: a known defect the case triggers (a vertex exactly
+    // on a cone's edge is spot-cone-edge-strict), or input at float's limits. The spec mode's
+    // own distance from the reference is the bound above, not this check.
+    const bool float_exact = cmp.float_diff.pass() && cmp.float_sums.out_of_tolerance == 0;
+    const bool on_edge = std::find(c.features.begin(), c.features.end(), kOnConeEdge) != c.features.end();
+    if (!float_exact && (c.extreme || !c.known_defect.empty() || on_edge)) ++r.osmesa_explained;
+    else if (!float_exact)
+      r.failures.push_back({i, "osmesa", "float mode vs softpipe: " + cmp.reason, -1, {}});
+    std::filesystem::remove(file);
+  }
+
+  // Each new failure as a scene file, reduced to its vertex when that alone still fails.
+  if (!options.out_dir.empty())
+    for (std::size_t f = before; f < r.failures.size(); ++f) {
+      StressFailure& failure = r.failures[f];
+      std::vector<std::size_t> only;
+      if (failure.vertex >= 0) only.push_back(std::size_t(failure.vertex));
+      if (!only.empty() && only[0] < c.vertices.size()) {
+        StressReport again;
+        check_stress_scene(scenes::parse_scene(c.scene_text(only), "reduced.scn"), &c, i, again, thread_check_every);
+        const bool still = std::any_of(again.failures.begin(), again.failures.end(),
+                                       [&](const StressFailure& a) { return a.invariant == failure.invariant; });
+        if (!still) only.clear();
+      } else {
+        only.clear();
+      }
+      std::filesystem::create_directories(options.out_dir);
+      failure.scene = options.out_dir / fmt::format("stress_{}_{}_{}.scn", options.seed, i, failure.invariant);
+      write_file_atomically(failure.scene, fmt::format("/* {}: {} */\n", failure.invariant, failure.detail) +
+                                               c.scene_text(only));
+    }
+}
+
+}  // namespace
+
+namespace {
+
+void merge_histogram(StressHistogram& into, const StressHistogram& from) {
+  for (std::size_t b = 0; b < into.bins.size(); ++b) into.bins[b] += from.bins[b];
+  into.max = std::max(into.max, from.max);
+  into.count += from.count;
+}
+
+// One worker's figures into the run's (failures in case order after the sort in run_stress).
+void merge_report(StressReport& into, StressReport&& from) {
+  into.cases += from.cases;
+  into.extreme_cases += from.extreme_cases;
+  into.osmesa_cases += from.osmesa_cases;
+  into.osmesa_explained += from.osmesa_explained;
+  into.vertices += from.vertices;
+  into.ill_conditioned_vertices += from.ill_conditioned_vertices;
+  into.fast_kernel_draws += from.fast_kernel_draws;
+  into.monotonic_checks += from.monotonic_checks;
+  into.thread_checks += from.thread_checks;
+  into.nonfinite_float += from.nonfinite_float;
+  into.nonfinite_spec += from.nonfinite_spec;
+  merge_histogram(into.well, from.well);
+  merge_histogram(into.ill, from.ill);
+  merge_histogram(into.extreme, from.extreme);
+  merge_histogram(into.defect, from.defect);
+  into.osmesa_max_difference = std::max(into.osmesa_max_difference, from.osmesa_max_difference);
+  for (StressFailure& f : from.failures) into.failures.push_back(std::move(f));
+}
+
+}  // namespace
+
+int stress_thread_check_every(int cases) { return std::max(50, cases / 1000); }
+
+StressReport run_stress(const StressOptions& options, const std::function<void(int, std::size_t)>& progress) {
   StressReport r;
   r.seed = options.seed;
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const std::filesystem::path work = std::filesystem::temp_directory_path() /
                                      ("fixedlight-stress-" + std::to_string(getpid()));
-  for (int i = 0; i < options.cases && !(options.seconds > 0 && elapsed() >= options.seconds); ++i) {
-    const StressCase c = make_stress_case(options.seed, i);
-    ++r.cases;
-    r.extreme_cases += c.extreme ? 1 : 0;
-    const std::size_t before = r.failures.size();
+  const int thread_check_every = stress_thread_check_every(options.cases);
+  // Cases are independent (case i depends on the seed and i only): workers take them in chunks,
+  // each with its own figures and its own serving reference child for the sampled cases, and
+  // the figures are merged at the end. A case's engine work runs on its worker's thread (the
+  // shared pool, busy, runs nested parts on the caller), so the thread-count check still
+  // compares one and two partitions, not necessarily two cores.
+  const unsigned threads = options.threads > 0 ? unsigned(options.threads)
+                                               : std::max(1u, std::thread::hardware_concurrency());
+  constexpr int kChunk = 16;
+  std::atomic<int> next{0}, done{0};
+  std::atomic<std::size_t> failures{0};
+  std::atomic<bool> stop{false};
+  std::vector<StressReport> parts(threads);
+  std::vector<std::exception_ptr> errors(threads);
+  auto worker = [&](unsigned t) {
     try {
-      const scenes::Scene scene = scenes::parse_scene(c.scene_text(), fmt::format("stress-{}-{}.scn", options.seed, i));
-      check_stress_scene(scene, &c, i, r);
-    } catch (const scenes::ParseError& e) {
-      // The generator wrote something the scene language refuses: a bug of the generator, kept.
-      r.failures.push_back({i, "generator", e.what(), -1, {}});
-    }
-
-    if (options.osmesa_every > 0 && i % options.osmesa_every == 0) {
-      std::filesystem::create_directories(work);
-      const std::filesystem::path file = work / fmt::format("stress-{}-{}.scn", options.seed, i);
-      write_file_atomically(file, c.scene_text());
-      CompareOptions co;
-      co.driver = Driver::Softpipe;
-      co.attribute = false;
-      const SceneComparison cmp = compare_scene(file, co);
-      ++r.osmesa_cases;
-      if (cmp.verdict == Verdict::Error)
-        r.failures.push_back({i, "osmesa", "the reference run failed: " + cmp.reason, -1, {}});
-      else if (cmp.float_diff.vertices > 0)
-        r.osmesa_max_difference = std::max(r.osmesa_max_difference, figures(cmp).max_vertex_error);
-      // Against softpipe the float mode is exact (tolerance.h kColorUlpsSoftpipe) except where
-      // the reference departs from the spec: a known defect the case triggers (a vertex exactly
-      // on a cone's edge is spot-cone-edge-strict), or input at float's limits. The spec mode's
-      // own distance from the reference is the bound above, not this check.
-      const bool float_exact = cmp.float_diff.pass() && cmp.float_sums.out_of_tolerance == 0;
-      const bool on_edge = std::find(c.features.begin(), c.features.end(), kOnConeEdge) != c.features.end();
-      if (!float_exact && (c.extreme || !c.known_defect.empty() || on_edge)) ++r.osmesa_explained;
-      else if (!float_exact)
-        r.failures.push_back({i, "osmesa", "float mode vs softpipe: " + cmp.reason, -1, {}});
-      std::filesystem::remove(file);
-    }
-
-    // Each new failure as a scene file, reduced to its vertex when that alone still fails.
-    if (!options.out_dir.empty())
-      for (std::size_t f = before; f < r.failures.size(); ++f) {
-        StressFailure& failure = r.failures[f];
-        std::vector<std::size_t> only;
-        if (failure.vertex >= 0) only.push_back(std::size_t(failure.vertex));
-        if (!only.empty() && only[0] < c.vertices.size()) {
-          StressReport again;
-          check_stress_scene(scenes::parse_scene(c.scene_text(only), "reduced.scn"), &c, i, again);
-          const bool still = std::any_of(again.failures.begin(), again.failures.end(),
-                                         [&](const StressFailure& a) { return a.invariant == failure.invariant; });
-          if (!still) only.clear();
-        } else {
-          only.clear();
+      ReferenceServer server(Driver::Softpipe);
+      StressReport& part = parts[t];
+      for (;;) {
+        const int first = next.fetch_add(kChunk);
+        if (first >= options.cases || stop.load()) return;
+        for (int i = first; i < std::min(options.cases, first + kChunk); ++i) {
+          if (options.seconds > 0 && elapsed() >= options.seconds) {
+            stop = true;
+            return;
+          }
+          const std::size_t before = part.failures.size();
+          run_stress_case(options, i, thread_check_every, work, server, part);
+          failures += part.failures.size() - before;
+          ++done;
         }
-        std::filesystem::create_directories(options.out_dir);
-        failure.scene = options.out_dir / fmt::format("stress_{}_{}_{}.scn", options.seed, i, failure.invariant);
-        write_file_atomically(failure.scene, fmt::format("/* {}: {} */\n", failure.invariant, failure.detail) +
-                                                 c.scene_text(only));
       }
-    if (progress) progress(i + 1, r);
+    } catch (...) {
+      errors[t] = std::current_exception();
+      stop = true;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (unsigned t = 1; t < threads; ++t) pool.emplace_back(worker, t);
+  if (progress) {
+    std::thread first(worker, 0u);
+    while (done.load() < options.cases && !stop.load()) {
+      progress(done.load(), failures.load());
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    first.join();
+  } else {
+    worker(0);
   }
-  std::filesystem::remove_all(work);
+  for (std::thread& th : pool) th.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  if (progress) progress(done.load(), failures.load());
+  for (StressReport& part : parts) merge_report(r, std::move(part));
+  std::stable_sort(r.failures.begin(), r.failures.end(),
+                   [](const StressFailure& a, const StressFailure& b) { return a.index < b.index; });
+  std::error_code ec;
+  std::filesystem::remove_all(work, ec);
   r.seconds = elapsed();
   return r;
 }

@@ -4,7 +4,8 @@
 //  - no crash, and every colour after GL's clamp is finite and in [0, 1], whatever the input;
 //  - a finite, well-formed case gives finite unclamped colours in the spec mode;
 //  - the float results do not depend on specialisation (fast kernel vs generic), batch split or
-//    thread count (every 50th case, its vertices repeated past the kernel's threading threshold);
+//    thread count (every 50th case, or rarer in long runs, its vertices repeated past the
+//    kernel's threading threshold);
 //  - more light never gives less colour (a light added with non-negative colours);
 //  - the float error against the spec mode stays inside kStressScaledUlps where the equation is
 //    well-conditioned (tolerance.h); elsewhere it is measured into histograms.
@@ -84,17 +85,25 @@ struct StressOptions {
   double seconds = 0.0;   // stop after this long, if > 0 (whichever of cases and seconds comes first)
   int osmesa_every = 50;  // every N-th case also through OSMesa softpipe (0: never)
   std::filesystem::path out_dir;  // failing cases as scene files (empty: not written)
+  int threads = 0;                // worker threads (0: one per core)
 };
 
-// Checks one case's invariants; failures are appended to `report` (with index `index`).
-void check_stress_scene(const scenes::Scene& scene, const StressCase* generated, int index, StressReport& report);
+// How often the thread-count check runs: every 50th case, and at most about 1000 times a run.
+int stress_thread_check_every(int cases);
+
+// Checks one case's invariants; failures are appended to `report` (with index `index`); the
+// thread-count check runs where index is a multiple of thread_check_every (0: never).
+void check_stress_scene(const scenes::Scene& scene, const StressCase* generated, int index, StressReport& report,
+                        int thread_check_every = 50);
 
 // Checks a case written out by run_stress (its header comment carries the case's flags): the
 // regression test of every case in scenes/stress/.
 void check_stress_file(const std::filesystem::path& file, StressReport& report);
 
+// Runs the cases on options.threads workers; `progress` (when given) is called from the calling
+// thread about five times a second with the cases done and the failures so far.
 StressReport run_stress(const StressOptions& options,
-                        const std::function<void(int done, const StressReport&)>& progress = {});
+                        const std::function<void(int done, std::size_t failures)>& progress = {});
 
 void print_stress(std::ostream& os, const StressReport& r);
 nlohmann::json stress_json(const StressReport& r);
