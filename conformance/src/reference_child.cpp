@@ -376,7 +376,8 @@ class ColorSumBackend : public Backend {
   }
 
   void array_draw(const Call& c, const std::vector<ArrayDecl>& arrays) {
-    if (!vertex_array_enabled()) return;
+    // Without the vertex array too: Mesa draws such a draw's vertices (at the default position),
+    // and the pass measures what the reference drew.
     const GLint count = static_cast<GLint>(c.args[c.fn == Fn::DrawArrays ? 2 : 1].integer);
     if (count < 0) return;
     // Each vertex as a one-point array draw of its index: the same vertex program inputs as the

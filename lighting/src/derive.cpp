@@ -91,6 +91,7 @@ constexpr VariationName kVariationNames[] = {
     {kMesaVboTemplateReapplied, "mesa-vbo-template-reapplied"},
     {kMesaRectAsQuads, "mesa-rect-as-quads"},
     {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
+    {kMesaDrawWithoutVertexArray, "mesa-draw-without-vertex-array"},
 };
 }  // namespace
 

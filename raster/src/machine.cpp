@@ -662,7 +662,7 @@ bool Machine<A>::fetch(int i, PendingVertex* v) const {
     std::memcpy(&f, p + sizeof(float) * std::size_t(c), sizeof(float));
     return f;
   };
-  if (vertex_array_.type == GL_FLOAT && (!normal_array_.enabled || normal_array_.type == GL_FLOAT) &&
+  if (vertex_array_.enabled && vertex_array_.type == GL_FLOAT && (!normal_array_.enabled || normal_array_.type == GL_FLOAT) &&
       (!color_array_.enabled || color_array_.type == GL_FLOAT)) {
     const std::byte* p = float_element(vertex_array_);
     if (!p) return false;
@@ -683,8 +683,10 @@ bool Machine<A>::fetch(int i, PendingVertex* v) const {
     }
     return true;
   }
+  // Without the vertex array (reachable only with kMesaDrawWithoutVertexArray): Mesa's default
+  // current position, which glVertex never changes (vbo keeps no current position).
   double pos[4] = {0, 0, 0, 1};
-  if (!read_element(vertex_array_, i, pos, false)) return false;
+  if (vertex_array_.enabled && !read_element(vertex_array_, i, pos, false)) return false;
   v->position = {T(pos[0]), T(pos[1]), T(pos[2]), T(pos[3])};
   v->normal = current_normal_;
   if (normal_array_.enabled) {
@@ -825,7 +827,10 @@ GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
   if (in_begin_end_) return GLError::InvalidOperation;
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
-  if (!vertex_array_.enabled) return GLError::NoError;
+  // GL 2.1 2.8: the draw is glArrayElement per index, which specifies a vertex only from the
+  // vertex array: without it nothing is drawn. Known reference defect
+  // draw-without-vertex-array: Mesa draws each vertex at (0, 0, 0, 1); the variation follows it.
+  if (!vertex_array_.enabled && !(variations_ & lighting::kMesaDrawWithoutVertexArray)) return GLError::NoError;
   if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays, 0); !plan.empty())
     return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, first,
                          first + count - 1, out);
@@ -847,7 +852,10 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   if (count < 0) return GLError::InvalidValue;
   if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT)
     return GLError::InvalidEnum;
-  if (!vertex_array_.enabled) return GLError::NoError;
+  // GL 2.1 2.8: the draw is glArrayElement per index, which specifies a vertex only from the
+  // vertex array: without it nothing is drawn. Known reference defect
+  // draw-without-vertex-array: Mesa draws each vertex at (0, 0, 0, 1); the variation follows it.
+  if (!vertex_array_.enabled && !(variations_ & lighting::kMesaDrawWithoutVertexArray)) return GLError::NoError;
   const std::size_t isz = type_size(type);
   if (static_cast<std::size_t>(count) * isz > bytes) return GLError::NoError;
   auto index_of = [&](std::size_t k) {

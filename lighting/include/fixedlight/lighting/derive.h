@@ -109,6 +109,9 @@ enum Variation : uint32_t {
   kMesaVboTemplateReapplied = 1u << 12,
   // Mesa draws glRect as glBegin(GL_QUADS) ... glEnd, not GL_POLYGON (conformance::EngineBackend).
   kMesaRectAsQuads = 1u << 13,
+  // Mesa's glDrawArrays/glDrawElements with GL_VERTEX_ARRAY disabled draw every vertex at the
+  // default current position (0, 0, 0, 1) with the other arrays' values (raster::Machine).
+  kMesaDrawWithoutVertexArray = 1u << 14,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.
