@@ -137,6 +137,16 @@ class DrawInputs {
     return out;
   }
 
+  // Whether some draw's first vertex meets a draw-wide condition (kTwoSidedPerVertexBackMaterial).
+  bool any_draw_has(uint32_t condition) {
+    for (const auto& d : get()) {
+      if (!d.lighting_inputs || d.lighting_inputs->vertices.empty()) continue;
+      const raster::DrawLightingInputs<Arithmetic::Spec>& in = *d.lighting_inputs;
+      if (lighting::spec_conditions(in.derived, in.materials, in.vertices.front()) & condition) return true;
+    }
+    return false;
+  }
+
  private:
   const std::vector<raster::ProcessedDraw<Arithmetic::Spec>>& get() {
     const bool has_inputs = !run_.draws.empty() && std::all_of(run_.draws.begin(), run_.draws.end(),
@@ -405,7 +415,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     EngineOptions with = eo;
     with.variations |= bits;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
-    const VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
+    VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
+    // Against llvmpipe, as for the comparison itself: where the structure differs only by a
+    // degenerate triangle's facing, the run with llvmpipe's program arithmetic judges it.
+    EngineOptions lo_with = with;
+    lo_with.llvmpipe_program = true;
+    lo_with.feedback_pass_vbo = false;
+    std::optional<EngineRun<Arithmetic::Float>> lq;
+    if (compare_pixels && !q.structure_ok) {
+      lq = run_engine<Arithmetic::Float>(scene, lo_with);
+      VertexDiff lqd = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lq->feedback), compared(ref.feedback));
+      if (lqd.structure_ok) q = std::move(lqd);
+    }
     t.structure_ok = q.structure_ok;
     t.vertices_outside = q.out_of_tolerance;
     t.colour_difference = colour_difference(q);
@@ -420,11 +441,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       t.explains = true;
       return t;
     }
-    with.llvmpipe_program = true;
-    with.feedback_pass_vbo = false;
-    const EngineRun<Arithmetic::Float> lq = run_engine<Arithmetic::Float>(scene, with);
-    if (lq.frames.size() != ref.frames.size()) return t;
-    std::vector<PixelDiff> qp = diff_frames(lq.frames, ref.frames);
+    if (!lq) lq = run_engine<Arithmetic::Float>(scene, lo_with);
+    if (lq->frames.size() != ref.frames.size()) return t;
+    std::vector<PixelDiff> qp = diff_frames(lq->frames, ref.frames);
     mark_not_comparable(qp, c.not_comparable);
     t.explains = std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
     return t;
@@ -455,7 +474,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       if (!v || (options.variations & v->bit) != 0) continue;
       const VariationTrial t = try_variations(v->bit);
       if (t.explains) return &d;
-      const bool closer = t.vertices_outside < c.float_diff.out_of_tolerance ||
+      // A variation that mends the feedback's structure (the same tokens in the same order)
+      // comes closer whatever its colours.
+      const bool closer = (!c.float_diff.structure_ok && t.structure_ok) ||
+                          t.vertices_outside < c.float_diff.out_of_tolerance ||
                           (t.vertices_outside == c.float_diff.out_of_tolerance &&
                            t.colour_difference < colour_difference(c.float_diff));
       (t.structure_ok && closer ? helping : others).emplace_back(&d, v->bit);
@@ -477,7 +499,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
         return with_signature;
       }
     }
-    if (!c.float_diff.structure_ok || c.float_diff.out_of_tolerance == 0) return nullptr;
+    // Pairs also where only the colour sums or the pixels differ (two defects in the secondary
+    // colour, which feedback does not carry), or the structure (one defect adds or removes
+    // primitives, the other changes colours).
     const std::size_t first_other = helping.size();
     helping.insert(helping.end(), others.begin(), others.end());
     for (const bool among_helping : {true, false})
@@ -498,7 +522,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto by_signature = [&]() -> const KnownDefect* {
     if (float_side_differs) {
       if (!c.error_mismatches.empty() || c.engine_frames != c.reference_frames) return nullptr;
-      if (!float_outside_is_back_x_only(c.float_diff, draw_inputs)) return nullptr;
+      // The pattern in the vertices, or, where feedback and the colour sums carry no wrong channel
+      // (the back secondary colour, which neither shows), in the pixels alone: every differing
+      // pixel's red right and its coverage the same, in a scene with such a draw.
+      const bool pixels_only = c.float_diff.pass() && c.float_sums.out_of_tolerance == 0 && !pixels_pass &&
+                               std::all_of(c.pixels.begin(), c.pixels.end(), [](const PixelDiff& p) {
+                                 return p.pass() || (p.max_diff[0] == 0 && p.coverage_mismatches == 0);
+                               });
+      if (pixels_only) {
+        if (!draw_inputs.any_draw_has(lighting::kTwoSidedPerVertexBackMaterial)) return nullptr;
+      } else if (!float_outside_is_back_x_only(c.float_diff, draw_inputs)) {
+        return nullptr;
+      }
       c.spec_conditions = lighting::kTwoSidedPerVertexBackMaterial;
       return defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial);
     }

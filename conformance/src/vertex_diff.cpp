@@ -148,7 +148,9 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
       const double dz = std::fabs(p.engine.window.z - p.reference.window.z);
-      const double z_bound = mode == Arithmetic::Spec ? kSpecWindowZ.value : kWindowZ.value;
+      const double z_bound = mode != Arithmetic::Spec ? kWindowZ.value
+                             : p.stream_index < 0  ? kSpecWindowZClipped.value
+                                                   : kSpecWindowZ.value;
       const bool z_fused_ulp = mode == Arithmetic::Float && driver == Driver::Llvmpipe &&
                                ulp_distance(float(p.engine.window.z), p.reference.window.z) <= kWindowZUlpsLlvmpipe.value;
       if (!(p.position_error <= kWindowXY.value) || !(dz <= z_bound || z_fused_ulp)) bad = true;

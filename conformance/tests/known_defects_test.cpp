@@ -233,3 +233,53 @@ TEST_CASE("a variation that leaves exactly a signature names both defects", "[co
     CHECK_THAT(c.reason, Catch::Contains("recognised by behaviour and signature"));
   }
 }
+
+TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, structure by llvmpipe's arithmetic",
+          "[conformance][defects]") {
+  const auto compare = [](const char* name, fc::Driver driver) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    return fc::compare_scene(fs::path(FL_CORPUS_DIR) / name, o);
+  };
+  {
+    // The X-only back products in the back secondary colour: only llvmpipe's pixels show them.
+    const fc::SceneComparison c = compare("two_sided_back_secondary_pixels.scn", fc::Driver::Llvmpipe);
+    INFO(c.reason);
+    CHECK(c.float_diff.pass());
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    CHECK(c.defect->id == "two-sided-back-material-x-only");
+    CHECK(c.defect_by_signature);
+    CHECK(compare("two_sided_back_secondary_pixels.scn", fc::Driver::Softpipe).verdict == fc::Verdict::Pass);
+  }
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    // Two defects in the secondary colour: feedback matches, the colour sums do not.
+    const fc::SceneComparison c = compare("colour_sum_two_defects.scn", driver);
+    INFO(c.reason);
+    CHECK(c.float_diff.pass());
+    CHECK(c.float_sums.out_of_tolerance > 0);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    REQUIRE(c.second_defect != nullptr);
+    const std::set<std::string> named{c.defect->id, c.second_defect->id};
+    CHECK(named == std::set<std::string>{"shininess-zero-lit-exponent", "color-material-enable-keeps-pending-material"});
+  }
+  {
+    // A variation judged with llvmpipe's program arithmetic where the structure rests on it.
+    const fc::SceneComparison c = compare("cull_teapot_pending_material.scn", fc::Driver::Llvmpipe);
+    INFO(c.reason);
+    CHECK_FALSE(c.float_diff.structure_ok);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    CHECK(c.defect->id == "color-material-enable-keeps-pending-material");
+  }
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    // A clip-made vertex's z: the float mode exact, the spec mode within kSpecWindowZClipped.
+    const fc::SceneComparison c = compare("clipped_vertex_depth.scn", driver);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::Pass);
+    CHECK(c.float_diff.stats[fc::kZ].max_abs == 0.0);
+    CHECK(c.spec_diff.stats[fc::kZ].max_abs > fc::kSpecWindowZ.value);  // what the clip bound is for
+  }
+}

@@ -65,6 +65,15 @@ inline constexpr Bound kSpecWindowZ{
     "window z, spec mode vs reference", 4.0 / 16777216.0,
     "the reference's float rounding of z: a few ulps, each as large as a 24-bit depth step"};
 
+// A vertex made by clipping: the reference's clipper computes the edge parameter t in float
+// (draw_pipe_clip.c: t = dp_in / (dp_in - dp_out)) and interpolates z0 + t (z1 - z0) in clip
+// space, then divides by w; each step rounds relative to the endpoints' clip z, which can be
+// several times the result (random seed 313: 4.5 depth steps). The float mode, which clips as the
+// reference does, stays bit-exact (kWindowZ); this bounds only the spec mode's distance.
+inline constexpr Bound kSpecWindowZClipped{
+    "window z of a vertex made by clipping, spec mode vs reference", 16.0 / 16777216.0,
+    "the reference clipper's float edge parameter and interpolation: a few ulps of the endpoints' z"};
+
 // The reference computes in float; the spec mode is the exact equation. The difference is the
 // reference's own rounding error, which this bound caps for a pass: a few ulps per operation of
 // a lighting sum of up to 8 lights, plus llvmpipe's pow.
