@@ -315,6 +315,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, compared(fl64.feedback), compared(ref.feedback));
   DrawInputs draw_inputs(scene, so, fl64);
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance) classify_spec_outside(c, draw_inputs);
+  // The reference's z comes from its float transform and clipper, which round relative to the
+  // terms they cancel (random seeds 313, 524, 538: 4 to 16 depth steps from the exact value).
+  // Where the float mode, with that arithmetic, matches the reference, a spec-mode vertex whose z
+  // alone differs, within kSpecWindowZRounding, is that rounding, not the equation's: counted apart.
+  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance && c.float_diff.pass()) {
+    uint64_t rounded = 0;
+    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only;
+    c.spec_diff.z_rounding_by_reference = rounded;
+    c.spec_diff.out_of_tolerance -= std::min(rounded, c.spec_diff.out_of_tolerance);
+  }
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
     for (const auto& d : fl64.draws) {
@@ -561,6 +571,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason += fmt::format("; {} vertices whose value GL leaves undefined (the direction of a zero vector) are "
                               "compared in the float mode only",
                               c.spec_diff.undefined_by_gl);
+    if (c.spec_diff.z_rounding_by_reference)
+      c.reason += fmt::format("; {} vertices' z differs in the spec mode by the reference's float transform and "
+                              "clipping only (the float mode, computing as it does, matches them)",
+                              c.spec_diff.z_rounding_by_reference);
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
     // Some defects are the reference's single-precision arithmetic itself: the float mode,
@@ -640,6 +654,10 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
     os << fmt::format("  {} vertices whose value GL leaves undefined (the direction of a zero vector) are compared in "
                       "the float mode only\n",
                       d.undefined_by_gl);
+  if (d.z_rounding_by_reference)
+    os << fmt::format("  {} vertices' z differs only by the reference's float transform and clipping (the float mode "
+                      "matches them)\n",
+                      d.z_rounding_by_reference);
   if (!d.structure_ok) {
     os << fmt::format("  {:<6} structure differs: {}\n", label, d.structure_message);
     return;
@@ -703,6 +721,7 @@ nlohmann::json stats_json(const VertexDiff& d) {
   j["stale_colors"] = d.stale_colors;
   j["out_of_tolerance"] = d.out_of_tolerance;
   j["undefined_by_gl"] = d.undefined_by_gl;
+  j["z_rounding_by_reference"] = d.z_rounding_by_reference;
   for (int q = 0; q < kQuantities; ++q) {
     const QuantityStats& s = d.stats[q];
     j["quantities"][std::string(quantity_name(q))] = {

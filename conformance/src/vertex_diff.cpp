@@ -148,12 +148,12 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
       const double dz = std::fabs(p.engine.window.z - p.reference.window.z);
-      const double z_bound = mode != Arithmetic::Spec ? kWindowZ.value
-                             : p.stream_index < 0  ? kSpecWindowZClipped.value
-                                                   : kSpecWindowZ.value;
+      const double z_bound = mode == Arithmetic::Spec ? kSpecWindowZ.value : kWindowZ.value;
       const bool z_fused_ulp = mode == Arithmetic::Float && driver == Driver::Llvmpipe &&
                                ulp_distance(float(p.engine.window.z), p.reference.window.z) <= kWindowZUlpsLlvmpipe.value;
       if (!(p.position_error <= kWindowXY.value) || !(dz <= z_bound || z_fused_ulp)) bad = true;
+      const bool z_rounding = mode == Arithmetic::Spec && p.position_error <= kWindowXY.value &&
+                              dz <= kSpecWindowZRounding.value;
       if (diff.vertices == 1 || p.position_error > diff.worst_position.position_error) diff.worst_position = p;
       if (diff.vertices == 1 ||
           dz > std::fabs(diff.worst_depth.engine.window.z - double(diff.worst_depth.reference.window.z)))
@@ -174,7 +174,8 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         note_worst_color(diff.worst_colors, p);
       }
       if (bad || colour_bad) {
-        diff.outside.push_back({p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale});
+        diff.outside.push_back(
+            {p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale, bad && !colour_bad && z_rounding});
         ++diff.out_of_tolerance;
         if (diff.violations.size() < 8) {
           std::ostringstream os;

@@ -275,11 +275,14 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
     CHECK(c.defect->id == "color-material-enable-keeps-pending-material");
   }
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    // A clip-made vertex's z: the float mode exact, the spec mode within kSpecWindowZClipped.
+    // A clip-made vertex's z: the float mode exact, the spec mode off by the reference's rounding
+    // (within kSpecWindowZRounding).
     const fc::SceneComparison c = compare("clipped_vertex_depth.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::Pass);
     CHECK(c.float_diff.stats[fc::kZ].max_abs == 0.0);
-    CHECK(c.spec_diff.stats[fc::kZ].max_abs > fc::kSpecWindowZ.value);  // what the clip bound is for
+    CHECK(c.spec_diff.stats[fc::kZ].max_abs > fc::kSpecWindowZ.value);
+    CHECK(c.spec_diff.z_rounding_by_reference > 0);
+    CHECK_THAT(c.reason, Catch::Contains("the reference's float transform and clipping only"));
   }
 }

@@ -59,11 +59,19 @@ struct VertexDiff {
     int64_t stream_index = -1;
     bool colour_only = false;
     bool red_within = false;  // its first colour channel is within tolerance
+    // Only its window z is outside, and by no more than the reference's own float transform
+    // and clipping can round (kSpecWindowZRounding; its colour and x, y within).
+    bool z_rounding_only = false;
   };
   std::vector<Outside> outside;
   // Of the spec mode's vertices outside tolerance, those whose value GL leaves undefined
   // (lighting::kUndefinedDirection): counted here and taken out of out_of_tolerance by compare.
   uint64_t undefined_by_gl = 0;
+  // Of the spec mode's vertices outside tolerance, those whose z alone differs within the
+  // reference's float rounding while the float mode, which transforms and clips with the
+  // reference's float arithmetic, matches it: counted here and taken out of out_of_tolerance by
+  // compare.
+  uint64_t z_rounding_by_reference = 0;
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }
 };
