@@ -368,7 +368,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // bit of those coordinates, and the llvmpipe flavour matches, the structure is judged by it.
   c.structure_from_llvmpipe_program = compare_pixels && !c.float_diff.structure_ok && c.llvmpipe_diff.structure_ok &&
                                       c.llvmpipe_diff.pass();
-  if (c.structure_from_llvmpipe_program) {
+  // The same for colours: against llvmpipe the plain float mode keeps softpipe's order of
+  // operations, with a tolerance for llvmpipe's pow approximation, which an amplified power can
+  // exceed (random seed 527: (n.h)^114.8 with n.h > 1, 2e-5 relative); the llvmpipe flavour
+  // computes that pow as llvmpipe does. Only where every vertex outside is outside in colour alone
+  // and the spec mode, the exact equation, is within its tolerance: a defect of llvmpipe's program
+  // (llvmpipe-pow-zero-zero), which the llvmpipe flavour reproduces too, leaves the spec mode out.
+  c.colours_from_llvmpipe_program =
+      compare_pixels && c.float_diff.structure_ok && c.float_diff.out_of_tolerance && c.llvmpipe_diff.pass() &&
+      c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance == 0 &&
+      std::all_of(c.float_diff.outside.begin(), c.float_diff.outside.end(),
+                  [](const VertexDiff::Outside& o) { return o.colour_only; });
+  if (c.structure_from_llvmpipe_program || c.colours_from_llvmpipe_program) {
   } else if (!c.float_diff.structure_ok) {
     problems.push_back("feedback structure: " + c.float_diff.structure_message);
   } else if (c.float_diff.out_of_tolerance) {
@@ -401,7 +412,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // explaining anything, so none is credited.
   bool pixels_pass = c.engine_frames == c.reference_frames;
   for (const PixelDiff& p : c.pixels) pixels_pass = pixels_pass && p.pass();
-  const bool float_side_differs = (!c.float_diff.pass() && !c.structure_from_llvmpipe_program) ||
+  const bool float_side_differs = (!c.float_diff.pass() && !c.structure_from_llvmpipe_program &&
+                                   !c.colours_from_llvmpipe_program) ||
                                   c.float_sums.out_of_tolerance || !pixels_pass || !c.error_mismatches.empty();
   // The engine with these variations on: whether it matches the reference in everything compared
   // (vertices, colour sums, GL errors and, against llvmpipe, pixels), and how many of its vertices
@@ -514,15 +526,35 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // primitives, the other changes colours).
     const std::size_t first_other = helping.size();
     helping.insert(helping.end(), others.begin(), others.end());
+    // The closest pair, for a third defect if no pair explains the difference.
+    std::size_t best_i = 0, best_j = 0;
+    VariationTrial best;
+    bool have_best = false;
     for (const bool among_helping : {true, false})
       for (std::size_t i = 0; i < helping.size(); ++i)
         for (std::size_t j = i + 1; j < helping.size(); ++j) {
           if ((j < first_other) != among_helping) continue;  // each pair once: helping pairs first
-          if (try_variations(helping[i].second | helping[j].second).explains) {
+          const VariationTrial t = try_variations(helping[i].second | helping[j].second);
+          if (t.explains) {
             c.second_defect = helping[j].first;
             return helping[i].first;
           }
+          const bool closer = t.structure_ok && (!have_best || t.vertices_outside < best.vertices_outside ||
+                                                 (t.vertices_outside == best.vertices_outside &&
+                                                  t.colour_difference < best.colour_difference));
+          if (closer) best = t, best_i = i, best_j = j, have_best = true;
         }
+    // Three defects at once (random seed 461: a projective modelview's two with a pending
+    // glMaterial): the closest pair with each other variation, greedily, not every triple.
+    if (have_best)
+      for (std::size_t k = 0; k < helping.size(); ++k) {
+        if (k == best_i || k == best_j) continue;
+        if (try_variations(helping[best_i].second | helping[best_j].second | helping[k].second).explains) {
+          c.second_defect = helping[best_j].first;
+          c.third_defect = helping[k].first;
+          return helping[best_i].first;
+        }
+      }
     return nullptr;
   };
   // The registered defect with a signature: where only the spec mode differs, every condition
@@ -561,6 +593,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
+    if (c.colours_from_llvmpipe_program)
+      c.reason += fmt::format("; {} of the float mode's vertex colours are outside its tolerance for llvmpipe's pow "
+                              "approximation (an amplified power), and the float mode with llvmpipe's program "
+                              "arithmetic matches them",
+                              c.float_diff.out_of_tolerance);
     if (c.structure_from_llvmpipe_program)
       c.reason += "; the float mode's feedback differs in structure (a degenerate triangle's facing rests on the last "
                   "bit of its window coordinates, which llvmpipe's JIT computes with a fused multiply-add), the float "
@@ -615,6 +652,12 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                              "the reference except where {} (the second defect's signature; it has no variation)",
                              d->id, c.second_defect->id, problems.front(), d->variation_for(driver)->name,
                              lighting::describe_spec_conditions(lighting::kTwoSidedPerVertexBackMaterial));
+    else if (c.third_defect)
+      c.reason = fmt::format("{}, {} and {}: {}; recognised by their behaviour: the engine with variations {}, {} and {} "
+                             "together matches the reference (no two of them do)",
+                             d->id, c.second_defect->id, c.third_defect->id, problems.front(),
+                             d->variation_for(driver)->name, c.second_defect->variation_for(driver)->name,
+                             c.third_defect->variation_for(driver)->name);
     else if (c.second_defect)
       c.reason = fmt::format("{} and {}: {}; recognised by their behaviour: the engine with variations {} and {} together "
                              "matches the reference (neither alone does)",
@@ -829,6 +872,8 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
   if (c.second_defect)
     os << fmt::format("known reference defect recognised with it: {} ({})\n", c.second_defect->id,
                       c.second_defect->title);
+  if (c.third_defect)
+    os << fmt::format("known reference defect recognised with it: {} ({})\n", c.third_defect->id, c.third_defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
 
@@ -898,6 +943,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
     j["known_defect"] = c.defect->id;
     j["known_defect_by"] = c.defect_by_signature ? "signature" : c.defect_by_behaviour ? "behaviour" : "scene list";
     if (c.second_defect) j["second_known_defect"] = c.second_defect->id;
+    if (c.third_defect) j["third_known_defect"] = c.third_defect->id;
   }
   j["not_comparable"] = nlohmann::json::array();
   for (const auto& nc : c.not_comparable)

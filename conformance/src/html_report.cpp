@@ -272,9 +272,9 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
                          : c.defect_by_behaviour ? "<p>Known reference defect recognised by its behaviour: <b>"
                                                  : "<p>Listed known reference defect: <b>") +
              h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
-    if (c.second_defect)
-      out += "<p>Known reference defect recognised with it: <b>" + h(c.second_defect->id) + "</b>, " +
-             h(c.second_defect->title) + "</p>\n";
+    for (const KnownDefect* more : {c.second_defect, c.third_defect})
+      if (more)
+        out += "<p>Known reference defect recognised with it: <b>" + h(more->id) + "</b>, " + h(more->title) + "</p>\n";
     if (!c.notes.empty()) {
       out += "<ul class=\"notes\">\n";
       for (const scenes::SceneNote& n : c.notes) out += "<li>" + h(n.str(shown_location(c, n.first))) + "</li>\n";

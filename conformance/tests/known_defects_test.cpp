@@ -286,3 +286,34 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
     CHECK_THAT(c.reason, Catch::Contains("the reference's float transform and clipping only"));
   }
 }
+
+TEST_CASE("three defects on the same vertices are named together, and an amplified pow is llvmpipe's own",
+          "[conformance][defects]") {
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "three_defects_projective_pending.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    REQUIRE(c.second_defect != nullptr);
+    REQUIRE(c.third_defect != nullptr);
+    const std::set<std::string> named{c.defect->id, c.second_defect->id, c.third_defect->id};
+    CHECK(named == std::set<std::string>{"normal-matrix-4x4-inverse", "vertex-w-not-divided",
+                                         "color-material-enable-keeps-pending-material"});
+  }
+  fc::CompareOptions o;
+  o.driver = fc::Driver::Llvmpipe;
+  o.attribute = false;
+  const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_llvmpipe.scn", o);
+  INFO(c.reason);
+  CHECK(c.float_diff.out_of_tolerance > 0);
+  CHECK(c.colours_from_llvmpipe_program);
+  CHECK(c.llvmpipe_diff.pass());
+  CHECK(c.verdict == fc::Verdict::Pass);
+  // A defect of llvmpipe's program is not hidden by its flavour: the spec mode still differs.
+  const fc::SceneComparison p = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "defect_pow_zero_zero.scn", o);
+  CHECK_FALSE(p.colours_from_llvmpipe_program);
+  CHECK(p.verdict == fc::Verdict::KnownDefect);
+}

@@ -67,9 +67,12 @@ struct SceneComparison {
   VertexDiff float_diff, spec_diff;
   // Against llvmpipe: the float mode with llvmpipe's program arithmetic (the one the pixels use).
   VertexDiff llvmpipe_diff;
-  // The plain float mode's feedback differed from llvmpipe's in structure (a triangle culled or
-  // not on the last bit of its window coordinates) and the llvmpipe flavour matched: judged by it.
+  // The plain float mode's feedback differed from llvmpipe's and the llvmpipe flavour matched:
+  // judged by it. In structure (a triangle culled or not on the last bit of its window
+  // coordinates), or in colours where llvmpipe's pow approximation is amplified beyond the float
+  // mode's tolerance (a normal longer than 1 under a high shininess: (n.h)^s of n.h > 1).
   bool structure_from_llvmpipe_program = false;
+  bool colours_from_llvmpipe_program = false;
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
   std::size_t engine_frames = 0, reference_frames = 0;
@@ -100,6 +103,8 @@ struct SceneComparison {
   // exactly the second's signature, a defect without a variation.
   const KnownDefect* second_defect = nullptr;
   bool second_by_signature = false;
+  // A third, where only three variations together explain it (the closest pair and one more).
+  const KnownDefect* third_defect = nullptr;
   // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
   // bits), and whether every one of them has one.
   uint32_t spec_conditions = 0;
