@@ -15,3 +15,10 @@ set_tests_properties("readme: the three ways in" PROPERTIES LABELS conformance T
 file(GLOB tools_tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
 fl_add_tests(tools_tests fl_tools ${tools_tests})
 
+
+# Random differential testing as a gate: the seeds every class found so far has been fixed or
+# named for (README "Random scenes"), on both drivers; any failure fails the test, with its
+# reason. Seeds beyond it still show open classes; see the README's measured results.
+add_test(NAME "random: seeds 1-200 compare clean on both drivers"
+         COMMAND fixedlight random --seeds 1-200 --driver both --no-minimise)
+set_tests_properties("random: seeds 1-200 compare clean on both drivers" PROPERTIES LABELS conformance TIMEOUT 900)
