@@ -320,10 +320,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // Where the float mode, with that arithmetic, matches the reference, a spec-mode vertex whose z
   // alone differs, within kSpecWindowZRounding, is that rounding, not the equation's: counted apart.
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance && c.float_diff.pass()) {
-    uint64_t rounded = 0;
-    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only;
+    uint64_t rounded = 0, saturated = 0;
+    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only, saturated += o.saturated_only;
     c.spec_diff.z_rounding_by_reference = rounded;
-    c.spec_diff.out_of_tolerance -= std::min(rounded, c.spec_diff.out_of_tolerance);
+    c.spec_diff.saturated_by_reference = saturated;
+    c.spec_diff.out_of_tolerance -= std::min(rounded + saturated, c.spec_diff.out_of_tolerance);
   }
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
@@ -357,6 +358,13 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     if (options.keep_images) c.engine_images = lp.frames;
   } else if (options.keep_images) {
     c.engine_images = fl32.frames;
+  }
+  // The same for the colour sums: where every spec-mode sum outside is saturated on both sides
+  // and the float mode's sums match the reference, GL's clamp gives the same colour.
+  if (c.spec_sums.out_of_tolerance && c.spec_sums.saturated == c.spec_sums.out_of_tolerance &&
+      c.float_sums.pass() && c.float_diff.pass()) {
+    c.spec_sums.saturated_by_reference = c.spec_sums.saturated;
+    c.spec_sums.out_of_tolerance = 0;
   }
   if (options.keep_images) c.reference_images = ref.frames;
   for (GLError e : ref.errors) c.calls_with_errors += e != GLError::NoError;
@@ -608,6 +616,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason += fmt::format("; {} vertices whose value GL leaves undefined (the direction of a zero vector) are "
                               "compared in the float mode only",
                               c.spec_diff.undefined_by_gl);
+    if (c.spec_diff.saturated_by_reference || c.spec_sums.saturated_by_reference)
+      c.reason += fmt::format("; {} vertex colours and {} colour sums differ in the spec mode only above 1, where GL's "
+                              "clamp makes them equal (the reference's float rounding, amplified; the float mode "
+                              "matches them)",
+                              c.spec_diff.saturated_by_reference, c.spec_sums.saturated_by_reference);
     if (c.spec_diff.z_rounding_by_reference)
       c.reason += fmt::format("; {} vertices' z differs in the spec mode by the reference's float transform and "
                               "clipping only (the float mode, computing as it does, matches them)",
@@ -765,6 +778,7 @@ nlohmann::json stats_json(const VertexDiff& d) {
   j["out_of_tolerance"] = d.out_of_tolerance;
   j["undefined_by_gl"] = d.undefined_by_gl;
   j["z_rounding_by_reference"] = d.z_rounding_by_reference;
+  j["saturated_by_reference"] = d.saturated_by_reference;
   for (int q = 0; q < kQuantities; ++q) {
     const QuantityStats& s = d.stats[q];
     j["quantities"][std::string(quantity_name(q))] = {

@@ -299,7 +299,13 @@ ReferenceRun ReferenceServer::run(const std::filesystem::path& scene_file, const
   ReferenceRun run;
   const auto start_time = std::chrono::steady_clock::now();
   ++scenes_;
-  if (pid_ < 0 && !start(&run.message)) return run;
+  int status = -1;
+  if (pid_ >= 0 && served_by_child_ >= kScenesPerChild) stop(false, &status);
+  if (pid_ < 0) {
+    if (!start(&run.message)) return run;
+    served_by_child_ = 0;
+  }
+  ++served_by_child_;
   // The request. MSG_NOSIGNAL: a child that died must not take this process down with SIGPIPE.
   const std::string path = scene_file.string();
   wire::Writer req;
@@ -308,7 +314,6 @@ ReferenceRun ReferenceServer::run(const std::filesystem::path& scene_file, const
   req.pod<int32_t>(options.bench_repeats);
   req.str(path);
   const auto& rb = req.bytes();
-  int status = -1;
   for (std::size_t done = 0; done < rb.size();) {
     const ssize_t k = send(socket_, rb.data() + done, rb.size() - done, MSG_NOSIGNAL);
     if (k < 0 && errno == EINTR) continue;

@@ -143,7 +143,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       }
       p.reference = r.v[k];
       ++diff.vertices;
-      bool bad = false, colour_bad = false, red_within = true;
+      bool bad = false, colour_bad = false, red_within = true, saturated = true;
       for (int q = kX; q <= kZ; ++q) diff.stats[q].add(p.engine.window[q], p.reference.window[q]);
       p.position_error = std::max(std::fabs(p.engine.window.x - p.reference.window.x),
                                   std::fabs(p.engine.window.y - p.reference.window.y));
@@ -165,7 +165,10 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
           diff.stats[kR + c].add(p.engine.color[c], p.reference.color[c]);
           p.color_error = std::max(p.color_error, reported_difference(p.engine.color[c], p.reference.color[c]));
           p.color_ulps = std::max(p.color_ulps, ulp_distance(float(p.engine.color[c]), p.reference.color[c]));
-          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) colour_bad = true, red_within &= c != 0;
+          if (!color_within(mode, driver, p.engine.color[c], p.reference.color[c])) {
+            colour_bad = true, red_within &= c != 0;
+            saturated &= p.engine.color[c] >= 1.0 && p.reference.color[c] >= 1.0f;
+          }
         }
         const bool first = diff.vertices - diff.stale_colors == 1;
         if (first || p.color_error > diff.worst_color.color_error ||
@@ -175,7 +178,8 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       }
       if (bad || colour_bad) {
         diff.outside.push_back(
-            {p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale, bad && !colour_bad && z_rounding});
+            {p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale, bad && !colour_bad && z_rounding,
+             !bad && colour_bad && saturated && !p.engine.color_stale});
         ++diff.out_of_tolerance;
         if (diff.violations.size() < 8) {
           std::ostringstream os;
@@ -222,13 +226,17 @@ ColorSumDiff diff_color_sums(Driver driver, const std::vector<raster::ProcessedD
       const Vec4d e{double(T(p.x + s.x)), double(T(p.y + s.y)), double(T(p.z + s.z)), double(p.w)};
       ++diff.vertices;
       double err = 0.0;
-      bool bad = false;
+      bool bad = false, saturated = true;
       for (int c = 0; c < 3; ++c) {
         diff.stats[c].add(e[c], r[c]);
         const double dc = std::fabs(e[c] - double(r[c]));
         err = std::max(err, std::isnan(dc) ? 1e30 : dc);
-        if (!color_within(A, driver, e[c], r[c])) bad = true;
+        if (!color_within(A, driver, e[c], r[c])) {
+          bad = true;
+          saturated = saturated && e[c] >= 1.0 && r[c] >= 1.0f;
+        }
       }
+      diff.saturated += bad && saturated;
       if (diff.vertices == 1 || err > diff.worst_error) {
         diff.worst_error = err;
         diff.worst_stream_index = static_cast<int64_t>(k);

@@ -317,3 +317,19 @@ TEST_CASE("three defects on the same vertices are named together, and an amplifi
   CHECK_FALSE(p.colours_from_llvmpipe_program);
   CHECK(p.verdict == fc::Verdict::KnownDefect);
 }
+
+TEST_CASE("spec-mode colours that differ only above 1 are the reference's amplified rounding", "[conformance][defects]") {
+  // (n.h)^59.7 with n.h > 1: the exact and the float colours are thousands, apart by 2e-5
+  // relative; both clamp to 1, and the float mode matches the reference.
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    fc::CompareOptions o;
+    o.driver = driver;
+    o.attribute = false;
+    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "saturated_amplified_specular.scn", o);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::Pass);
+    CHECK(c.float_diff.pass());
+    CHECK(c.spec_diff.saturated_by_reference > 0);
+    CHECK_THAT(c.reason, Catch::Contains("GL's clamp makes them equal"));
+  }
+}

@@ -146,6 +146,9 @@ TEST_CASE("a serving reference child answers many scenes as one-shot children do
   CHECK(missing.status == fc::ReferenceRun::Status::BadInput);
   CHECK(server.run(kScene, {}).status == fc::ReferenceRun::Status::Ok);
   CHECK(server.children_started() == 1);
+  // A child serves kScenesPerChild scenes at most (Mesa's memory per context), then is replaced.
+  for (uint64_t k = server.scenes_run(); k < fc::ReferenceServer::kScenesPerChild + 1; ++k) server.run(kScene, {});
+  CHECK(server.children_started() == 2);
 }
 
 TEST_CASE("a serving reference child that crashes or hangs is replaced for the next scene", "[conformance][fault]") {

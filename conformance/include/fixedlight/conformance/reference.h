@@ -68,6 +68,10 @@ class ReferenceServer {
   ReferenceRun run(const std::filesystem::path& scene_file, const ReferenceOptions& options);
   uint64_t children_started() const { return started_; }
   uint64_t scenes_run() const { return scenes_; }
+  // A child serves this many scenes, then a fresh one takes over: Mesa keeps memory per
+  // context that destroying it does not return (softpipe: about 0.4 MB a scene, 1.6 GB after
+  // 4000 stress cases), so a long run would otherwise grow without bound.
+  static constexpr uint64_t kScenesPerChild = 256;
 
  private:
   bool start(std::string* message);
@@ -76,7 +80,7 @@ class ReferenceServer {
   Driver driver_;
   int pid_ = -1;
   int socket_ = -1;  // our end of the child's stdin and stdout
-  uint64_t started_ = 0, scenes_ = 0;
+  uint64_t started_ = 0, scenes_ = 0, served_by_child_ = 0;
 };
 
 // Parses a GL_3D_COLOR feedback buffer into items (markers, points, lines, polygons).

@@ -62,6 +62,8 @@ struct VertexDiff {
     // Only its window z is outside, and by no more than the reference's own float transform
     // and clipping can round (kSpecWindowZRounding; its colour and x, y within).
     bool z_rounding_only = false;
+    // Every colour channel outside has both values at or above 1: GL's clamp makes them equal.
+    bool saturated_only = false;
   };
   std::vector<Outside> outside;
   // Of the spec mode's vertices outside tolerance, those whose value GL leaves undefined
@@ -72,6 +74,11 @@ struct VertexDiff {
   // reference's float arithmetic, matches it: counted here and taken out of out_of_tolerance by
   // compare.
   uint64_t z_rounding_by_reference = 0;
+  // Of the spec mode's vertices outside tolerance, those outside in colour only, each channel
+  // outside at or above 1 on both sides, where the float mode matches: the same colour after GL's
+  // clamp, the unclamped values apart by the reference's float rounding, amplified (a high power
+  // of n.h > 1). Counted here and taken out of out_of_tolerance by compare.
+  uint64_t saturated_by_reference = 0;
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }
 };
@@ -93,6 +100,8 @@ struct ColorSumDiff {
   Vec4d worst_engine{}, worst_reference{};
   double worst_error = 0.0;
   uint64_t out_of_tolerance = 0;
+  uint64_t saturated = 0;  // of those, every channel outside at or above 1 on both sides
+  uint64_t saturated_by_reference = 0;  // taken out of out_of_tolerance by compare (see VertexDiff)
   std::vector<std::string> violations;
   bool pass() const { return out_of_tolerance == 0; }
 };
