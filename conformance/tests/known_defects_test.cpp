@@ -210,8 +210,9 @@ TEST_CASE("glColorMaterial switching while enabled leaves vbo's copy owed until 
   CHECK(c.defect->id == "color-material-enable-keeps-pending-material");
   CHECK(c.second_defect == nullptr);
   // The spec mode follows GL (the ambient tracks the colour): the first two frames' 6 vertices
-  // differ; in the third a glColor of a new colour makes Mesa's copy track it again.
-  CHECK(c.spec_diff.out_of_tolerance == 6);
+  // differ; in the third a glColor of a new colour makes Mesa's copy track it again; the fourth's
+  // 2 (a state change spends the owed copy before a redundant glEnable) differ too.
+  CHECK(c.spec_diff.out_of_tolerance == 8);
 }
 
 TEST_CASE("a variation that leaves exactly a signature names both defects", "[conformance][defects]") {

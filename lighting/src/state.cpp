@@ -285,11 +285,15 @@ bool set_capability(LightingState& s, uint32_t cap, bool enabled, const Vec4f& c
     case GL_LIGHTING: s.lighting_enabled = enabled; return true;
     case GL_NORMALIZE: s.normalize = enabled; return true;
     case GL_RESCALE_NORMAL: s.rescale_normal = enabled; return true;
-    case GL_COLOR_MATERIAL:
+    case GL_COLOR_MATERIAL: {
+      // Enabling colour material copies the current colour at once (GL 2.1 2.14.3). Enabling it
+      // again changes nothing (an enabled capability stays as it is): a glMaterial of a tracked
+      // property made meanwhile keeps its value, and Mesa's enable.c returns early too.
+      const bool was = s.color_material.enabled;
       s.color_material.enabled = enabled;
-      // Enabling colour material copies the current colour at once (GL 2.1 2.14.3).
-      track_color(s.material, s.color_material, current_color);
+      if (enabled && !was) track_color(s.material, s.color_material, current_color);
       return true;
+    }
     default: return false;
   }
 }

@@ -143,6 +143,10 @@ TEST_CASE("colour material copies the current colour and masks glMaterial on tra
   REQUIRE(set_capability(s, GL_COLOR_MATERIAL, true, red));
   CHECK(s.material[kFront].diffuse == red);
   CHECK(s.material[kBack].diffuse == Vec4f{0.8f, 0.8f, 0.8f, 1});
+  // Enabling it again changes nothing: no second copy (Mesa's enable.c returns early as well;
+  // under its vbo defect the state can hold another value by then, random seed 1127).
+  REQUIRE(set_capability(s, GL_COLOR_MATERIAL, true, green));
+  CHECK(s.material[kFront].diffuse == red);
   CHECK(s.material[kFront].ambient == Vec4f{0.2f, 0.2f, 0.2f, 1});
   // glMaterial on the tracked property is ignored while enabled; the other face still applies.
   MaterialUpdate u;
