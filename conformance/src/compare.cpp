@@ -344,12 +344,14 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // The rasterizer reproduces llvmpipe's rules; softpipe rasterizes differently, so pixels are
   // compared against llvmpipe only, from a float-mode run with llvmpipe's program arithmetic.
   const bool compare_pixels = options.driver == Driver::Llvmpipe;
+  ColorSumDiff llvmpipe_sums;  // the colour sums of the llvmpipe flavour (against llvmpipe)
   EngineOptions lo = eo;
   lo.llvmpipe_program = true;
   lo.feedback_pass_vbo = false;  // its pixels are compared with the render pass
   if (compare_pixels) {
     const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
     c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lp.feedback), compared(ref.feedback));
+    if (!ref.color_sums.empty()) llvmpipe_sums = diff_color_sums(options.driver, lp.draws, ref.color_sums);
     c.pixels = diff_frames(lp.frames, ref.frames);
     mark_not_comparable(c.pixels, c.not_comparable);
     c.engine_frames = lp.frames.size();
@@ -393,7 +395,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   } else if (c.float_diff.out_of_tolerance) {
     problems.push_back(fmt::format("{} vertices outside tolerance (float mode)", c.float_diff.out_of_tolerance));
   }
-  if (c.float_sums.out_of_tolerance)
+  // The same for the colour sums (random seed 812: one sum of an amplified power).
+  c.sums_from_llvmpipe_program = compare_pixels && c.float_sums.out_of_tolerance && llvmpipe_sums.pass() &&
+                                 c.spec_sums.out_of_tolerance == 0 && c.llvmpipe_diff.pass();
+  if (c.float_sums.out_of_tolerance && !c.sums_from_llvmpipe_program)
     problems.push_back(fmt::format("{} colour sums outside tolerance (float mode)", c.float_sums.out_of_tolerance));
   if (c.spec_sums.out_of_tolerance)
     problems.push_back(fmt::format("{} colour sums outside tolerance (spec mode)", c.spec_sums.out_of_tolerance));
@@ -422,7 +427,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   for (const PixelDiff& p : c.pixels) pixels_pass = pixels_pass && p.pass();
   const bool float_side_differs = (!c.float_diff.pass() && !c.structure_from_llvmpipe_program &&
                                    !c.colours_from_llvmpipe_program) ||
-                                  c.float_sums.out_of_tolerance || !pixels_pass || !c.error_mismatches.empty();
+                                  (c.float_sums.out_of_tolerance && !c.sums_from_llvmpipe_program) || !pixels_pass ||
+                                  !c.error_mismatches.empty();
   // The engine with these variations on: whether it matches the reference in everything compared
   // (vertices, colour sums, GL errors and, against llvmpipe, pixels), and how many of its vertices
   // are still outside tolerance (what a pair of variations is chosen by).
@@ -601,6 +607,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     c.verdict = Verdict::Pass;
     c.reason = c.defect ? "within tolerance (the listed reference defect " + c.defect->id + " did not show)"
                         : "within tolerance";
+    if (c.sums_from_llvmpipe_program)
+      c.reason += fmt::format("; {} of the float mode's colour sums are outside its tolerance for llvmpipe's pow "
+                              "approximation, and the float mode with llvmpipe's program arithmetic matches them",
+                              c.float_sums.out_of_tolerance);
     if (c.colours_from_llvmpipe_program)
       c.reason += fmt::format("; {} of the float mode's vertex colours are outside its tolerance for llvmpipe's pow "
                               "approximation (an amplified power), and the float mode with llvmpipe's program "

@@ -313,6 +313,12 @@ TEST_CASE("three defects on the same vertices are named together, and an amplifi
   CHECK(c.colours_from_llvmpipe_program);
   CHECK(c.llvmpipe_diff.pass());
   CHECK(c.verdict == fc::Verdict::Pass);
+  // The same for a colour sum.
+  const fc::SceneComparison sum = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_colour_sum.scn", o);
+  INFO(sum.reason);
+  CHECK(sum.float_sums.out_of_tolerance > 0);
+  CHECK(sum.sums_from_llvmpipe_program);
+  CHECK(sum.verdict == fc::Verdict::Pass);
   // A defect of llvmpipe's program is not hidden by its flavour: the spec mode still differs.
   const fc::SceneComparison p = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "defect_pow_zero_zero.scn", o);
   CHECK_FALSE(p.colours_from_llvmpipe_program);

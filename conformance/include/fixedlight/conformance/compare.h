@@ -73,6 +73,7 @@ struct SceneComparison {
   // mode's tolerance (a normal longer than 1 under a high shininess: (n.h)^s of n.h > 1).
   bool structure_from_llvmpipe_program = false;
   bool colours_from_llvmpipe_program = false;
+  bool sums_from_llvmpipe_program = false;  // the same for the colour sums
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
   std::size_t engine_frames = 0, reference_frames = 0;
