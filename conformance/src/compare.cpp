@@ -315,17 +315,6 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   c.spec_diff = diff_vertices(Arithmetic::Spec, options.driver, compared(fl64.feedback), compared(ref.feedback));
   DrawInputs draw_inputs(scene, so, fl64);
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance) classify_spec_outside(c, draw_inputs);
-  // The reference's z comes from its float transform and clipper, which round relative to the
-  // terms they cancel (random seeds 313, 524, 538: 4 to 16 depth steps from the exact value).
-  // Where the float mode, with that arithmetic, matches the reference, a spec-mode vertex whose z
-  // alone differs, within kSpecWindowZRounding, is that rounding, not the equation's: counted apart.
-  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance && c.float_diff.pass()) {
-    uint64_t rounded = 0, saturated = 0;
-    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only, saturated += o.saturated_only;
-    c.spec_diff.z_rounding_by_reference = rounded;
-    c.spec_diff.saturated_by_reference = saturated;
-    c.spec_diff.out_of_tolerance -= std::min(rounded + saturated, c.spec_diff.out_of_tolerance);
-  }
   if (options.attribute) {
     c.attributions = attribute_worst_vertices(c.float_diff, fl64.draws);
     for (const auto& d : fl64.draws) {
@@ -360,6 +349,20 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     if (options.keep_images) c.engine_images = lp.frames;
   } else if (options.keep_images) {
     c.engine_images = fl32.frames;
+  }
+  // The reference's z comes from its float transform and clipper, which round relative to the
+  // terms they cancel (random seeds 313, 524, 538: 4 to 16 depth steps from the exact value).
+  // Where the float mode, with that arithmetic, matches the reference, a spec-mode vertex whose z
+  // alone differs, within kSpecWindowZRounding, is that rounding, not the equation's: counted apart.
+  // Against llvmpipe the llvmpipe flavour matching counts as the float mode matching (an
+  // amplified power, random seed 527: colours of 1e20, 2.5e-5 relative apart, all clamped to 1).
+  if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance &&
+      (c.float_diff.pass() || (compare_pixels && c.llvmpipe_diff.pass()))) {
+    uint64_t rounded = 0, saturated = 0;
+    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only, saturated += o.saturated_only;
+    c.spec_diff.z_rounding_by_reference = rounded;
+    c.spec_diff.saturated_by_reference = saturated;
+    c.spec_diff.out_of_tolerance -= std::min(rounded + saturated, c.spec_diff.out_of_tolerance);
   }
   // The same for the colour sums: where every spec-mode sum outside is saturated on both sides
   // and the float mode's sums match the reference, GL's clamp gives the same colour.

@@ -313,6 +313,12 @@ TEST_CASE("three defects on the same vertices are named together, and an amplifi
   CHECK(c.colours_from_llvmpipe_program);
   CHECK(c.llvmpipe_diff.pass());
   CHECK(c.verdict == fc::Verdict::Pass);
+  // With the spec mode off too, above 1 on both sides: counted apart as saturated.
+  const fc::SceneComparison both = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_spec_saturated.scn", o);
+  INFO(both.reason);
+  CHECK(both.colours_from_llvmpipe_program);
+  CHECK(both.spec_diff.saturated_by_reference > 0);
+  CHECK(both.verdict == fc::Verdict::Pass);
   // The same for a colour sum.
   const fc::SceneComparison sum = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_colour_sum.scn", o);
   INFO(sum.reason);
