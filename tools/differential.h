@@ -46,6 +46,7 @@ struct DifferentialCase {
   conformance::Verdict verdict = conformance::Verdict::Error;
   std::string reason;
   std::string defect;                 // the known defect named, if any
+  std::vector<std::string> also;      // the defects named with it (pairs, triples, a signature)
   std::string reproducer;             // the cut-down scene of a failure
   std::size_t reproducer_statements = 0;
   std::filesystem::path written;      // where the reproducer was written

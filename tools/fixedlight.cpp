@@ -497,8 +497,11 @@ int run_random(const RandomArgs& a) {
     bad += per.fail + per.error;
   }
   std::map<std::string, std::size_t> defects;  // which known defects the scenes met, and how often
-  for (const auto& c : summary.cases)
-    if (c.verdict == fc::Verdict::KnownDefect) ++defects[c.defect];
+  for (const auto& c : summary.cases) {
+    if (c.verdict != fc::Verdict::KnownDefect) continue;
+    ++defects[c.defect];
+    for (const std::string& more : c.also) ++defects[more];  // named with the first
+  }
   for (const auto& [id, n] : defects) std::cout << fmt::format("  known reference defect {}: {} comparisons\n", id, n);
   std::cout << fmt::format("{:.1f} s\n", summary.seconds);
   return bad ? kExitFail : kExitOk;
