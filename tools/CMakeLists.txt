@@ -21,4 +21,5 @@ fl_add_tests(tools_tests fl_tools ${tools_tests})
 # reason. Seeds beyond it still show open classes; see the README's measured results.
 add_test(NAME "random: seeds 1-200 compare clean on both drivers"
          COMMAND fixedlight random --seeds 1-200 --driver both --no-minimise)
-set_tests_properties("random: seeds 1-200 compare clean on both drivers" PROPERTIES LABELS conformance TIMEOUT 900)
+set_tests_properties("random: seeds 1-200 compare clean on both drivers" PROPERTIES LABELS conformance TIMEOUT 900
+                     COST 1000)  # the longest test: started first, beside the others
