@@ -11,8 +11,11 @@
 
 #include <GL/gl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 
@@ -142,6 +145,48 @@ pid_t spawn_child(const std::vector<std::string>& args_after_exe, Driver driver,
   return pid;
 }
 
+// `seconds` after `start`, held to a range the clock can represent (a time limit given as 1e300
+// or infinity is simply no limit in practice).
+std::chrono::steady_clock::time_point deadline_after(std::chrono::steady_clock::time_point start, double seconds) {
+  const double held = std::isnan(seconds) ? 0.0 : std::clamp(seconds, 0.0, 1e9);
+  return start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(held));
+}
+
+// Reads from `fd` into `into` until it holds `want` bytes (SIZE_MAX: until end of file), the
+// descriptor closes, or `deadline` passes.
+enum class ReadEnd { Complete, Closed, TimedOut };
+ReadEnd read_until(int fd, std::chrono::steady_clock::time_point deadline, std::size_t want, std::vector<char>& into) {
+  char chunk[1 << 16];
+  while (into.size() < want) {
+    const double left = std::chrono::duration<double>(deadline - std::chrono::steady_clock::now()).count();
+    if (left <= 0) return ReadEnd::TimedOut;
+    pollfd pfd{fd, POLLIN, 0};
+    const int pr = poll(&pfd, 1, static_cast<int>(left * 1000.0) + 1);
+    if (pr <= 0) continue;  // interrupted or not yet: the deadline decides
+    const ssize_t k = read(fd, chunk, std::min<std::size_t>(sizeof chunk, want - into.size()));
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return ReadEnd::Closed;
+    into.insert(into.end(), chunk, chunk + k);
+  }
+  return ReadEnd::Complete;
+}
+
+// What a child that timed out or was killed by a signal is reported as; false where it was not.
+bool report_abnormal_end(bool timed_out, int status, double time_limit_seconds, ReferenceRun& run) {
+  if (timed_out) {
+    run.status = ReferenceRun::Status::TimedOut;
+    run.message = "the reference did not finish within " + std::to_string(time_limit_seconds) + " s";
+    return true;
+  }
+  if (status >= 0 && WIFSIGNALED(status)) {
+    run.status = ReferenceRun::Status::Crashed;
+    run.message = std::string("the reference crashed: signal ") + std::to_string(WTERMSIG(status)) + " (" +
+                  strsignal(WTERMSIG(status)) + ")";
+    return true;
+  }
+  return false;
+}
+
 // The child's result (the wire format of reference_child.cpp) into `run`; `status` is the
 // child's wait status, for the message of a result that does not parse (-1 when it still runs).
 void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run) {
@@ -215,41 +260,15 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   }
 
   std::vector<char> bytes;
-  bool timed_out = false;
-  char chunk[1 << 16];
-  for (;;) {
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    const double left = options.time_limit_seconds - elapsed;
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd pfd{out[0], POLLIN, 0};
-    const int pr = poll(&pfd, 1, static_cast<int>(left * 1000.0) + 1);
-    if (pr < 0 && errno == EINTR) continue;
-    if (pr == 0) continue;
-    const ssize_t k = read(out[0], chunk, sizeof chunk);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) break;
-    bytes.insert(bytes.end(), chunk, chunk + k);
-  }
+  const auto deadline = deadline_after(start, options.time_limit_seconds);
+  const bool timed_out = read_until(out[0], deadline, SIZE_MAX, bytes) == ReadEnd::TimedOut;
   close(out[0]);
   if (timed_out) kill(pid, SIGKILL);
   int status = 0;
   while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  if (timed_out) {
-    run.status = ReferenceRun::Status::TimedOut;
-    run.message = "the reference did not finish within " + std::to_string(options.time_limit_seconds) + " s";
-    return run;
-  }
-  if (WIFSIGNALED(status)) {
-    run.status = ReferenceRun::Status::Crashed;
-    run.message = std::string("the reference crashed: signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                  strsignal(WTERMSIG(status)) + ")";
-    return run;
-  }
+  if (report_abnormal_end(timed_out, status, options.time_limit_seconds, run)) return run;
   parse_result(bytes, status, run);
   return run;
 }
@@ -326,61 +345,23 @@ ReferenceRun ReferenceServer::run(const std::filesystem::path& scene_file, const
     done += static_cast<std::size_t>(k);
   }
   // The answer: uint64 length, then the result, within the time limit.
-  std::vector<char> bytes;
-  uint64_t length = 0;
-  bool have_length = false, timed_out = false, closed = false;
-  char chunk[1 << 16];
-  std::vector<char> head;
-  for (;;) {
-    if (have_length && bytes.size() >= length) break;
-    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-    const double left = options.time_limit_seconds - elapsed;
-    if (left <= 0) {
-      timed_out = true;
-      break;
-    }
-    pollfd pfd{socket_, POLLIN, 0};
-    const int pr = poll(&pfd, 1, static_cast<int>(left * 1000.0) + 1);
-    if (pr < 0 && errno == EINTR) continue;
-    if (pr <= 0) continue;
-    const std::size_t want = !have_length ? sizeof length - head.size()
-                                          : std::min<uint64_t>(sizeof chunk, length - bytes.size());
-    const ssize_t k = read(socket_, chunk, want);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) {
-      closed = true;
-      break;
-    }
-    if (!have_length) {
-      head.insert(head.end(), chunk, chunk + k);
-      if (head.size() == sizeof length) {
-        std::memcpy(&length, head.data(), sizeof length);
-        have_length = true;
-        bytes.reserve(std::min<uint64_t>(length, uint64_t(1) << 24));  // grows as it comes
-      }
-    } else {
-      bytes.insert(bytes.end(), chunk, chunk + k);
-    }
+  const auto deadline = deadline_after(start_time, options.time_limit_seconds);
+  std::vector<char> head, bytes;
+  ReadEnd end = read_until(socket_, deadline, sizeof(uint64_t), head);
+  if (end == ReadEnd::Complete) {
+    uint64_t length = 0;
+    std::memcpy(&length, head.data(), sizeof length);
+    bytes.reserve(std::min<uint64_t>(length, uint64_t(1) << 24));  // grows as it comes
+    end = read_until(socket_, deadline, length, bytes);
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_time).count();
-  if (timed_out) {
-    stop(true, &status);
-    run.status = ReferenceRun::Status::TimedOut;
-    run.message = "the reference did not finish within " + std::to_string(options.time_limit_seconds) + " s";
-    return run;
-  }
-  if (closed) {
-    stop(false, &status);
-    if (status >= 0 && WIFSIGNALED(status)) {
-      run.status = ReferenceRun::Status::Crashed;
-      run.message = std::string("the reference crashed: signal ") + std::to_string(WTERMSIG(status)) + " (" +
-                    strsignal(WTERMSIG(status)) + ")";
-    } else {
-      run.status = ReferenceRun::Status::Failed;
-      run.message = "the reference child ended before answering" +
-                    (status >= 0 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")"
-                                                      : std::string());
-    }
+  if (end != ReadEnd::Complete) {
+    stop(end == ReadEnd::TimedOut, &status);
+    if (report_abnormal_end(end == ReadEnd::TimedOut, status, options.time_limit_seconds, run)) return run;
+    run.status = ReferenceRun::Status::Failed;
+    run.message = "the reference child ended before answering" +
+                  (status >= 0 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")"
+                                                    : std::string());
     return run;
   }
   parse_result(bytes, -1, run);

@@ -482,17 +482,6 @@ bool uses_separate_specular(const scenes::Scene& scene) {
   return false;
 }
 
-int write_result(const wire::Writer& w) {
-  const auto& b = w.bytes();
-  std::size_t done = 0;
-  while (done < b.size()) {
-    const ssize_t k = ::write(STDOUT_FILENO, b.data() + done, b.size() - done);
-    if (k <= 0) return 3;
-    done += static_cast<std::size_t>(k);
-  }
-  return 0;
-}
-
 void put_header(wire::Writer& w, ReferenceRun::Status st, const std::string& message) {
   w.pod<uint32_t>(0x46524546);  // "FERF"
   w.pod<uint32_t>(static_cast<uint32_t>(st));
@@ -650,6 +639,11 @@ bool write_exact(int fd, const void* from, std::size_t n) {
     n -= static_cast<std::size_t>(k);
   }
   return true;
+}
+
+// The one-shot result on stdout; the exit code (3: stdout would not take it).
+int write_result(const wire::Writer& w) {
+  return write_exact(STDOUT_FILENO, w.bytes().data(), w.bytes().size()) ? 0 : 3;
 }
 
 // --serve: one process for many scenes (ReferenceServer). Requests on stdin, each
