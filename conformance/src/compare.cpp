@@ -449,6 +449,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     for (int q = kR; q <= kA; ++q) sum += d.stats[q].sum_abs;
     return sum;
   };
+  // Whether a trial is nearer the reference than (outside, difference): fewer vertices outside
+  // tolerance or, as many, a smaller colour difference.
+  const auto nearer = [](const VariationTrial& t, uint64_t outside, double difference) {
+    return t.vertices_outside < outside || (t.vertices_outside == outside && t.colour_difference < difference);
+  };
   const auto try_variations = [&](uint32_t bits) {
     VariationTrial t;
     EngineOptions with = eo;
@@ -508,6 +513,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     uint64_t with_signature_outside = 0;
     // Only where the signature alone does not hold (the signature's own defect is named by it).
     const bool base_is_back_x_only = float_outside_is_back_x_only(c.float_diff, draw_inputs);
+    const double base_difference = colour_difference(c.float_diff);
     for (const KnownDefect& d : known_defects()) {
       const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
       if (!v || (options.variations & v->bit) != 0) continue;
@@ -516,9 +522,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       // A variation that mends the feedback's structure (the same tokens in the same order)
       // comes closer whatever its colours.
       const bool closer = (!c.float_diff.structure_ok && t.structure_ok) ||
-                          t.vertices_outside < c.float_diff.out_of_tolerance ||
-                          (t.vertices_outside == c.float_diff.out_of_tolerance &&
-                           t.colour_difference < colour_difference(c.float_diff));
+                          nearer(t, c.float_diff.out_of_tolerance, base_difference);
       (t.structure_ok && closer ? helping : others).emplace_back(&d, v->bit);
       // The one leaving the fewest vertices to the signature, the first of equals.
       if (t.rest_is_back_x_only && closer && !base_is_back_x_only &&
@@ -556,9 +560,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
             c.second_defect = helping[j].first;
             return helping[i].first;
           }
-          const bool closer = t.structure_ok && (!have_best || t.vertices_outside < best.vertices_outside ||
-                                                 (t.vertices_outside == best.vertices_outside &&
-                                                  t.colour_difference < best.colour_difference));
+          const bool closer =
+              t.structure_ok && (!have_best || nearer(t, best.vertices_outside, best.colour_difference));
           if (closer) best = t, best_i = i, best_j = j, have_best = true;
         }
     // Three defects at once (random seed 461: a projective modelview's two with a pending
@@ -727,6 +730,10 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
     os << fmt::format("  {} vertices' z differs only by the reference's float transform and clipping (the float mode "
                       "matches them)\n",
                       d.z_rounding_by_reference);
+  if (d.saturated_by_reference)
+    os << fmt::format("  {} vertices' colours differ only above 1, where GL's clamp makes them equal (the float mode "
+                      "matches them)\n",
+                      d.saturated_by_reference);
   if (!d.structure_ok) {
     os << fmt::format("  {:<6} structure differs: {}\n", label, d.structure_message);
     return;
