@@ -357,6 +357,9 @@ std::string failure_kind(const std::string& reason) {
 }
 
 
+bool is_begin(const std::string& l) { return l.rfind("glBegin(", 0) == 0; }
+bool is_end(const std::string& l) { return l.rfind("glEnd(", 0) == 0; }
+
 // A private folder for the candidate scenes of one run.
 std::filesystem::path work_dir() {
   const auto dir = std::filesystem::temp_directory_path() / fmt::format("fixedlight-differential-{}", getpid());
@@ -371,10 +374,10 @@ std::string generate_scene(uint64_t seed) { return Generator(seed).scene(); }
 bool balanced(const std::vector<std::string>& lines) {
   bool inside = false;
   for (const std::string& l : lines) {
-    if (l.rfind("glBegin(", 0) == 0) {
+    if (is_begin(l)) {
       if (inside) return false;
       inside = true;
-    } else if (l.rfind("glEnd(", 0) == 0) {
+    } else if (is_end(l)) {
       if (!inside) return false;
       inside = false;
     }
@@ -397,16 +400,20 @@ std::vector<std::string> minimise_lines(const std::vector<std::string>& lines, c
     return out;
   };
   int calls = 0;
+  // The lines present now, less units [first, last) of `keep`.
+  auto without = [&](const std::vector<std::vector<std::size_t>>& keep, std::size_t first, std::size_t last) {
+    std::vector<bool> p = present;
+    for (std::size_t j = first; j < std::min(keep.size(), last); ++j)
+      for (std::size_t i : keep[j]) p[i] = false;
+    return p;
+  };
   auto ddmin = [&](std::vector<std::vector<std::size_t>> keep) {
     std::size_t granularity = 2;
     while (keep.size() >= 2 && calls < budget) {
       const std::size_t chunk = (keep.size() + granularity - 1) / granularity;
       bool reduced = false;
       for (std::size_t start = 0; start < keep.size() && calls < budget; start += chunk) {
-        // The complement of this chunk.
-        std::vector<bool> candidate = present;
-        for (std::size_t j = start; j < std::min(keep.size(), start + chunk); ++j)
-          for (std::size_t i : keep[j]) candidate[i] = false;
+        const std::vector<bool> candidate = without(keep, start, start + chunk);  // the chunk's complement
         ++calls;
         if (still_fails(text_of(candidate))) {
           present = candidate;
@@ -424,8 +431,7 @@ std::vector<std::string> minimise_lines(const std::vector<std::string>& lines, c
     }
     // ddmin stops at two units; a lone unit left may still go.
     if (keep.size() == 1 && calls < budget) {
-      std::vector<bool> candidate = present;
-      for (std::size_t i : keep[0]) candidate[i] = false;
+      const std::vector<bool> candidate = without(keep, 0, 1);
       ++calls;
       if (still_fails(text_of(candidate))) present = candidate;
     }
@@ -433,11 +439,11 @@ std::vector<std::string> minimise_lines(const std::vector<std::string>& lines, c
   std::vector<std::vector<std::size_t>> blocks;
   for (std::size_t i = 0; i < lines.size(); ++i) {
     if (fixed[i]) continue;
-    if (lines[i].rfind("glBegin(", 0) == 0) {
+    if (is_begin(lines[i])) {
       std::vector<std::size_t> block{i};
       std::size_t j = i + 1;
-      while (j < lines.size() && lines[j].rfind("glEnd(", 0) != 0 && lines[j].rfind("glBegin(", 0) != 0) block.push_back(j++);
-      if (j < lines.size() && lines[j].rfind("glEnd(", 0) == 0) {
+      while (j < lines.size() && !is_end(lines[j]) && !is_begin(lines[j])) block.push_back(j++);
+      if (j < lines.size() && is_end(lines[j])) {
         block.push_back(j);
         blocks.push_back(std::move(block));
         i = j;

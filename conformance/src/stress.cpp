@@ -672,10 +672,6 @@ void run_stress_case(const StressOptions& options, int i, int thread_check_every
     }
 }
 
-}  // namespace
-
-namespace {
-
 void merge_histogram(StressHistogram& into, const StressHistogram& from) {
   for (std::size_t b = 0; b < into.bins.size(); ++b) into.bins[b] += from.bins[b];
   into.max = std::max(into.max, from.max);
@@ -795,7 +791,7 @@ void print_stress(std::ostream& os, const StressReport& r) {
   os << fmt::format("stress: seed {}, {} cases ({} with extreme input), {} vertices, {:.1f} s ({:.0f} cases/s, {} of them "
                     "through the reference)\n",
                     r.seed, r.cases, r.extreme_cases, r.vertices, r.seconds,
-                    r.seconds > 0 ? double(r.cases) / r.seconds : 0.0, r.osmesa_cases);
+                    r.cases_per_second(), r.osmesa_cases);
   os << fmt::format("  float error against the spec mode, in float epsilons of the term scale (bound {}):\n",
                     kStressScaledUlps.value);
   os << fmt::format("    well-conditioned  max {:8.2f}{}\n", r.well.max, histogram_line(r.well));
@@ -829,7 +825,7 @@ nlohmann::json stress_json(const StressReport& r) {
           {"extreme_cases", r.extreme_cases},
           {"vertices", r.vertices},
           {"seconds", r.seconds},
-          {"cases_per_second", r.seconds > 0 ? double(r.cases) / r.seconds : 0.0},
+          {"cases_per_second", r.cases_per_second()},
           {"bound_scaled_ulps", kStressScaledUlps.value},
           {"well_conditioned", histogram_json(r.well)},
           {"ill_conditioned", histogram_json(r.ill)},

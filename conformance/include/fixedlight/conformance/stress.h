@@ -77,6 +77,7 @@ struct StressReport {
   std::vector<StressFailure> failures;
   double seconds = 0.0;
   bool ok() const { return failures.empty(); }
+  double cases_per_second() const { return seconds > 0 ? double(cases) / seconds : 0.0; }
 };
 
 struct StressOptions {
