@@ -31,6 +31,14 @@ fc::Driver driver_from(const std::string& name) {
   return name == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
 }
 
+// A corpus scene compared without the term attribution (which these tests do not read).
+fc::SceneComparison compare_corpus(const std::string& name, fc::Driver driver) {
+  fc::CompareOptions o;
+  o.driver = driver;
+  o.attribute = false;
+  return fc::compare_scene(fs::path(FL_CORPUS_DIR) / name, o);
+}
+
 }  // namespace
 
 TEST_CASE("a known defect is recognised in a scene whose name is not in the registry", "[conformance][defects]") {
@@ -80,10 +88,7 @@ TEST_CASE("a difference no defect's variation explains stays a failure", "[confo
 }
 
 TEST_CASE("a clean comparison tries no variation and names no defect", "[conformance][defects]") {
-  fc::CompareOptions o;
-  o.driver = fc::Driver::Softpipe;
-  o.attribute = false;
-  const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "light_spot_ambient.scn", o);
+  const fc::SceneComparison c = compare_corpus("light_spot_ambient.scn", fc::Driver::Softpipe);
   CHECK(c.verdict == fc::Verdict::Pass);
   CHECK(c.defect == nullptr);
 }
@@ -145,10 +150,7 @@ TEST_CASE("GL-undefined vertex values are left to the float mode, which matches 
   // A light exactly at a vertex: both references give NaN, the float mode too; the spec mode's
   // documented value is finite and is not compared.
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "degenerate_light_at_vertex.scn", o);
+    const fc::SceneComparison c = compare_corpus("degenerate_light_at_vertex.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::Pass);
     CHECK(c.spec_diff.undefined_by_gl > 0);
@@ -163,10 +165,7 @@ TEST_CASE("a scene meeting two known defects names both, when only their variati
   // Written from the README alone: shininess 0 with a spot light (shininess-zero-lit-exponent)
   // and vertices with w != 1 (vertex-w-not-divided) in one scene.
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "user_extreme_misc.scn", o);
+    const fc::SceneComparison c = compare_corpus("user_extreme_misc.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
@@ -182,11 +181,7 @@ TEST_CASE("two defects that change nothing alone are found together", "[conforma
   // eye vertex alone each leave n.VP on the wrong side of 0, so neither comes closer; only every
   // pair tried finds them.
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c =
-        fc::compare_scene(fs::path(FL_CORPUS_DIR) / "projective_modelview_positional_light.scn", o);
+    const fc::SceneComparison c = compare_corpus("projective_modelview_positional_light.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
@@ -200,10 +195,7 @@ TEST_CASE("two defects that change nothing alone are found together", "[conforma
 TEST_CASE("glColorMaterial switching while enabled leaves vbo's copy owed until the draw", "[conformance][defects]") {
   // light.c _mesa_ColorMaterial: FLUSH_VERTICES, then FLUSH_CURRENT and the update; the owed
   // template copy brings the earlier glMaterial back at the draw, also after a redundant glEnable.
-  fc::CompareOptions o;
-  o.driver = fc::Driver::Softpipe;
-  o.attribute = false;
-  const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "color_material_switch_pending.scn", o);
+  const fc::SceneComparison c = compare_corpus("color_material_switch_pending.scn", fc::Driver::Softpipe);
   INFO(c.reason);
   CHECK(c.verdict == fc::Verdict::KnownDefect);
   REQUIRE(c.defect != nullptr);
@@ -219,11 +211,7 @@ TEST_CASE("a variation that leaves exactly a signature names both defects", "[co
   // Shininess 0 under attenuation (a variation) and the two-sided back material's X-only
   // products (a signature, no variation) on the same vertices.
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c =
-        fc::compare_scene(fs::path(FL_CORPUS_DIR) / "two_sided_back_material_attenuated.scn", o);
+    const fc::SceneComparison c = compare_corpus("two_sided_back_material_attenuated.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
@@ -237,26 +225,20 @@ TEST_CASE("a variation that leaves exactly a signature names both defects", "[co
 
 TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, structure by llvmpipe's arithmetic",
           "[conformance][defects]") {
-  const auto compare = [](const char* name, fc::Driver driver) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    return fc::compare_scene(fs::path(FL_CORPUS_DIR) / name, o);
-  };
   {
     // The X-only back products in the back secondary colour: only llvmpipe's pixels show them.
-    const fc::SceneComparison c = compare("two_sided_back_secondary_pixels.scn", fc::Driver::Llvmpipe);
+    const fc::SceneComparison c = compare_corpus("two_sided_back_secondary_pixels.scn", fc::Driver::Llvmpipe);
     INFO(c.reason);
     CHECK(c.float_diff.pass());
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
     CHECK(c.defect->id == "two-sided-back-material-x-only");
     CHECK(c.defect_by_signature);
-    CHECK(compare("two_sided_back_secondary_pixels.scn", fc::Driver::Softpipe).verdict == fc::Verdict::Pass);
+    CHECK(compare_corpus("two_sided_back_secondary_pixels.scn", fc::Driver::Softpipe).verdict == fc::Verdict::Pass);
   }
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
     // Two defects in the secondary colour: feedback matches, the colour sums do not.
-    const fc::SceneComparison c = compare("colour_sum_two_defects.scn", driver);
+    const fc::SceneComparison c = compare_corpus("colour_sum_two_defects.scn", driver);
     INFO(c.reason);
     CHECK(c.float_diff.pass());
     CHECK(c.float_sums.out_of_tolerance > 0);
@@ -268,7 +250,7 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
   }
   {
     // A variation judged with llvmpipe's program arithmetic where the structure rests on it.
-    const fc::SceneComparison c = compare("cull_teapot_pending_material.scn", fc::Driver::Llvmpipe);
+    const fc::SceneComparison c = compare_corpus("cull_teapot_pending_material.scn", fc::Driver::Llvmpipe);
     INFO(c.reason);
     CHECK_FALSE(c.float_diff.structure_ok);
     CHECK(c.verdict == fc::Verdict::KnownDefect);
@@ -278,7 +260,7 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
     // A clip-made vertex's z: the float mode exact, the spec mode off by the reference's rounding
     // (within kSpecWindowZRounding).
-    const fc::SceneComparison c = compare("clipped_vertex_depth.scn", driver);
+    const fc::SceneComparison c = compare_corpus("clipped_vertex_depth.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::Pass);
     CHECK(c.float_diff.stats[fc::kZ].max_abs == 0.0);
@@ -291,10 +273,7 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
 TEST_CASE("three defects on the same vertices are named together, and an amplified pow is llvmpipe's own",
           "[conformance][defects]") {
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "three_defects_projective_pending.scn", o);
+    const fc::SceneComparison c = compare_corpus("three_defects_projective_pending.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
@@ -304,29 +283,26 @@ TEST_CASE("three defects on the same vertices are named together, and an amplifi
     CHECK(named == std::set<std::string>{"normal-matrix-4x4-inverse", "vertex-w-not-divided",
                                          "color-material-enable-keeps-pending-material"});
   }
-  fc::CompareOptions o;
-  o.driver = fc::Driver::Llvmpipe;
-  o.attribute = false;
-  const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_llvmpipe.scn", o);
+  const fc::SceneComparison c = compare_corpus("amplified_pow_llvmpipe.scn", fc::Driver::Llvmpipe);
   INFO(c.reason);
   CHECK(c.float_diff.out_of_tolerance > 0);
   CHECK(c.colours_from_llvmpipe_program);
   CHECK(c.llvmpipe_diff.pass());
   CHECK(c.verdict == fc::Verdict::Pass);
   // With the spec mode off too, above 1 on both sides: counted apart as saturated.
-  const fc::SceneComparison both = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_spec_saturated.scn", o);
+  const fc::SceneComparison both = compare_corpus("amplified_pow_spec_saturated.scn", fc::Driver::Llvmpipe);
   INFO(both.reason);
   CHECK(both.colours_from_llvmpipe_program);
   CHECK(both.spec_diff.saturated_by_reference > 0);
   CHECK(both.verdict == fc::Verdict::Pass);
   // The same for a colour sum.
-  const fc::SceneComparison sum = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "amplified_pow_colour_sum.scn", o);
+  const fc::SceneComparison sum = compare_corpus("amplified_pow_colour_sum.scn", fc::Driver::Llvmpipe);
   INFO(sum.reason);
   CHECK(sum.float_sums.out_of_tolerance > 0);
   CHECK(sum.sums_from_llvmpipe_program);
   CHECK(sum.verdict == fc::Verdict::Pass);
   // A defect of llvmpipe's program is not hidden by its flavour: the spec mode still differs.
-  const fc::SceneComparison p = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "defect_pow_zero_zero.scn", o);
+  const fc::SceneComparison p = compare_corpus("defect_pow_zero_zero.scn", fc::Driver::Llvmpipe);
   CHECK_FALSE(p.colours_from_llvmpipe_program);
   CHECK(p.verdict == fc::Verdict::KnownDefect);
 }
@@ -335,10 +311,7 @@ TEST_CASE("spec-mode colours that differ only above 1 are the reference's amplif
   // (n.h)^59.7 with n.h > 1: the exact and the float colours are thousands, apart by 2e-5
   // relative; both clamp to 1, and the float mode matches the reference.
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    fc::CompareOptions o;
-    o.driver = driver;
-    o.attribute = false;
-    const fc::SceneComparison c = fc::compare_scene(fs::path(FL_CORPUS_DIR) / "saturated_amplified_specular.scn", o);
+    const fc::SceneComparison c = compare_corpus("saturated_amplified_specular.scn", driver);
     INFO(c.reason);
     CHECK(c.verdict == fc::Verdict::Pass);
     CHECK(c.float_diff.pass());
