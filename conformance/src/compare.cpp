@@ -345,7 +345,6 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     mark_not_comparable(c.pixels, c.not_comparable);
     c.engine_frames = lp.frames.size();
     c.reference_frames = ref.frames.size();
-    c.unmodelled_vbo_splits = lp.unmodelled_vbo_splits;
     if (options.keep_images) c.engine_images = lp.frames;
   } else if (options.keep_images) {
     c.engine_images = fl32.frames;
@@ -857,10 +856,6 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
   }
   if (c.driver == Driver::Llvmpipe) {
     os << fmt::format("pixels: {} frames (reference {})\n", c.engine_frames, c.reference_frames);
-    if (c.unmodelled_vbo_splits)
-      os << fmt::format("  note: {} vertex-format upgrade(s) inside glBegin/glEnd: the reference's vbo split those "
-                        "primitives into two draws, the engine draws them whole (vbo_model.h)\n",
-                        c.unmodelled_vbo_splits);
   } else {
     os << "pixels: not compared (the rasterizer reproduces llvmpipe, not softpipe)\n";
   }
@@ -949,7 +944,6 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   }
   j["engine_frames"] = c.engine_frames;
   j["reference_frames"] = c.reference_frames;
-  j["unmodelled_vbo_splits"] = c.unmodelled_vbo_splits;
   j["pixels"] = nlohmann::json::array();
   for (const PixelDiff& p : c.pixels) {
     nlohmann::json f{{"frame", p.frame},

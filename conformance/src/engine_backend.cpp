@@ -94,6 +94,18 @@ void EngineBackend<A>::flush_pending() {
 }
 
 template <Arithmetic A>
+void EngineBackend<A>::vbo_wrapped() {
+  const auto wrap = vbo_.take_wrap();
+  if (!wrap) return;
+  // vbo-wrap-splits-primitive: vbo draws the open primitive's section with what it stored before
+  // (flushed above) and goes on from the copies; the machine follows with its variation only.
+  std::optional<raster::ProcessedDraw<A>> d;
+  machine_.wrap_primitive(*wrap, &d);
+  drawn(d, raster::DrawPath::Immediate);
+  flush_pending();
+}
+
+template <Arithmetic A>
 void EngineBackend<A>::end_frame(int) {
   if (rasterizer_) flush_pending();
   frame_seconds_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_start_).count());
@@ -243,6 +255,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
     case VboEffect::Attribute: {
       auto attribute = [&](VboModel::Attribute a, int components) {
         if (vbo_.attribute(a, components, inside)) flush_pending();
+        vbo_wrapped();
       };
       if (is_vertex(c.fn)) {
         if (!inside) break;  // a vertex outside glBegin/glEnd draws nothing
@@ -252,6 +265,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
         attribute(VboModel::kNormal, 3);
       } else if (const int n = color_components(c.fn)) {
         if (vbo_.attribute(VboModel::kColor, n, inside, &before->color_keeps_alpha)) flush_pending();
+        vbo_wrapped();
       } else if (c.fn == Fn::ArrayElement) {
         if (m.normal_array().enabled) attribute(VboModel::kNormal, 3);
         if (m.color_array().enabled) attribute(VboModel::kColor, m.color_array().size);
@@ -314,7 +328,7 @@ void EngineBackend<A>::vbo_after(const Call& c, const StateBefore& before, GLErr
       if (error != GLError::NoError) break;
       // _mesa_Begin isolates attributes set outside glBegin/glEnd: FLUSH_STORED_VERTICES.
       if (vbo_.begin_resets()) template_reset(true);
-      if (vbo_.begin()) flush_pending();
+      if (vbo_.begin(static_cast<uint32_t>(c.args[0].integer))) flush_pending();
       break;
     case VboEffect::End:
       if (error == GLError::NoError) vbo_.end();
@@ -381,6 +395,7 @@ void EngineBackend<A>::unmodelled(const Call& c, const std::vector<ArrayDecl>& a
       const int k = c.fn <= Fn::TexCoord4d ? 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1f)) % 4
                                            : 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1fv)) % 4;
       if (vbo_.attribute(VboModel::kTexCoord, k, inside)) flush_pending();
+      vbo_wrapped();
       return;
     }
     // Client state: no flush (the engine models glEnableClientState the same way).
@@ -692,7 +707,6 @@ EngineRun<A> run_engine(const scenes::Scene& scene, const EngineOptions& options
   run.frames = std::move(backend.frames());
   run.final_state = backend.machine();
   run.final_state.set_draw_sink({}, 0);  // the copy must not call back into this backend
-  run.unmodelled_vbo_splits = backend.vbo().unmodelled_splits();
   return run;
 }
 

@@ -263,9 +263,6 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
     out += "<p class=\"why\">" + h(c.reason) + "</p>\n";
     out += fmt::format("<p><code>{}</code>: window {}x{}, {} calls, {} frames; reference {:.2f} s, engine {:.2f} s.",
                        h(c.scene), c.width, c.height, c.calls, c.frames, c.reference_seconds, c.engine_seconds);
-    if (c.unmodelled_vbo_splits)
-      out += fmt::format(" {} vertex-format upgrades inside glBegin/glEnd split the reference's draws (not modelled).",
-                         c.unmodelled_vbo_splits);
     out += "</p>\n";
     if (c.defect)
       out += std::string(c.defect_by_signature   ? "<p>Known reference defect recognised by its signature: <b>"

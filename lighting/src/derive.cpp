@@ -92,6 +92,7 @@ constexpr VariationName kVariationNames[] = {
     {kMesaRectAsQuads, "mesa-rect-as-quads"},
     {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
     {kMesaDrawWithoutVertexArray, "mesa-draw-without-vertex-array"},
+    {kMesaVboWrapSplitsPrimitive, "mesa-vbo-wrap-splits-primitive"},
 };
 }  // namespace
 

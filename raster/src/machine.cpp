@@ -434,6 +434,7 @@ GLError Machine<A>::begin(uint32_t mode) {
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   in_begin_end_ = true;
   begin_mode_ = mode;
+  section_begins_ = true;
   pending_.clear();
   pending_materials_.assign(1, lighting_.material);
   pending_material_mask_ = 0;
@@ -448,7 +449,16 @@ GLError Machine<A>::end(std::optional<ProcessedDraw<A>>* out) {
   // available: GL_OUT_OF_MEMORY (GL 2.1 2.5), refused before allocating them; nothing is drawn.
   const bool fits = held_draw_fits(pending_.size());
   processing_immediate_ = true;
-  if (fits) process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  if (fits && begin_mode_ == GL_LINE_LOOP && !section_begins_) {
+    // vbo-wrap-splits-primitive: the last section of a split loop is drawn as a line strip from
+    // its second vertex on, closed by the loop's first vertex, which its copies began with
+    // (Mesa 22.3 _mesa_End).
+    std::vector<PendingVertex> strip(pending_.begin() + 1, pending_.end());
+    strip.push_back(pending_.front());
+    process(GL_LINE_STRIP, strip, pending_materials_, pending_material_mask_, out);
+  } else if (fits) {
+    process(begin_mode_, pending_, pending_materials_, pending_material_mask_, out);
+  }
   processing_immediate_ = false;
   const GLError error = fits ? GLError::NoError : GLError::OutOfMemory;
   // The material and the colour-tracked properties keep their last values after End.
@@ -465,6 +475,25 @@ void Machine<A>::vertex(T x, T y, T z, T w) {
   if (!in_begin_end_) return;
   pending_.push_back({{x, y, z, w}, current_normal_, current_color_,
                       static_cast<uint32_t>(pending_materials_.size() - 1), next_stream_index_++});
+}
+
+template <Arithmetic A>
+void Machine<A>::wrap_primitive(const PrimitiveWrap& wrap, std::optional<ProcessedDraw<A>>* out) {
+  // GL 2.1 2.6.1 knows one primitive from Begin to End; only the variation follows Mesa's split.
+  if (!in_begin_end_ || !(variations_ & lighting::kMesaVboWrapSplitsPrimitive)) return;
+  const std::size_t have = pending_.size();
+  if (wrap.first + wrap.count > have || (wrap.copies > 0 && wrap.copied[wrap.copies - 1] >= have)) return;
+  if (wrap.draws && wrap.count > 0) {
+    const std::vector<PendingVertex> section(pending_.begin() + wrap.first,
+                                             pending_.begin() + wrap.first + wrap.count);
+    processing_immediate_ = true;
+    process(wrap.mode, section, pending_materials_, pending_material_mask_, out);
+    processing_immediate_ = false;
+  }
+  std::vector<PendingVertex> next;
+  for (uint32_t i = 0; i < wrap.copies; ++i) next.push_back(pending_[wrap.copied[i]]);
+  pending_ = std::move(next);
+  section_begins_ = wrap.next_begins;
 }
 
 template <Arithmetic A>

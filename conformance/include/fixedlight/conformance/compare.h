@@ -77,9 +77,6 @@ struct SceneComparison {
   ColorSumDiff float_sums, spec_sums;  // measured only for scenes with a separate specular colour
   std::vector<PixelDiff> pixels;       // per frame: the engine's float-mode rasterizer vs the reference
   std::size_t engine_frames = 0, reference_frames = 0;
-  // Immediate-mode primitives the reference's vbo split into two draws where the engine did not
-  // (a vertex format upgrade inside glBegin/glEnd, vbo_model.h): a stated source of pixel differences.
-  uint32_t unmodelled_vbo_splits = 0;
   std::size_t calls_with_errors = 0;         // in the reference
   std::vector<ErrorMismatch> error_mismatches;
   // Frames that drew with state fixedlight does not model (scenes::FrameComparability): their

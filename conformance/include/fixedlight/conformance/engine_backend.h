@@ -23,9 +23,6 @@ struct EngineRun {
   std::vector<raster::ProcessedDraw<A>> draws;  // kept when asked (term attribution, reports)
   std::vector<raster::Framebuffer> frames;      // one per frame end, when rasterizing
   raster::Machine<A> final_state{1, 1};
-  // Immediate-mode primitives the reference split into two draws where the engine did not
-  // (VboModel::unmodelled_splits); pixels of such a scene may differ for that reason.
-  uint32_t unmodelled_vbo_splits = 0;
   std::vector<double> frame_seconds;  // wall time of each frame, from the previous frame's end
   uint64_t lit_vertices = 0;          // vertices the lighting stage processed, over all draws
   uint64_t streamed_chunks = 0;       // chunks of long array draws drawn ahead of their last
@@ -87,6 +84,7 @@ class EngineBackend : public Backend {
   void drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path);
   raster::DrawPath sink_path_ = raster::DrawPath::Arrays;  // the array draw the machine is streaming
   void flush_pending();
+  void vbo_wrapped();  // draws the section of a primitive vbo split (VboModel::take_wrap)
   // The vbo model's part of a call: before it (flushes that precede the call's effect) and after
   // it (flushes that depend on whether it changed state or raised an error).
   struct StateBefore;

@@ -16,13 +16,20 @@
 //    more than 8 vertices resets the format first.
 //  * glBegin when the format holds attributes but no position (attributes isolated from the
 //    primitives before them).
-// Not modelled (counted, so a comparison can say it met them): an upgrade in the middle of a
-// primitive, which splits it into two draws, and the 512 KiB buffer filling up, which does too
-// (only immediate-mode streams of more than about 10,000 vertices reach it).
+//  * an upgrade in the middle of a primitive (vbo_exec_wrap_buffers): the section so far is drawn
+//    as a primitive of its own and the primitive goes on from copies of some of its vertices
+//    (vbo_copy_vertices). GL sees one primitive, so this is known reference defect
+//    vbo-wrap-splits-primitive: the model says where and how (wrap()), the engine splits only
+//    with its variation.
+// Not modelled: the buffer filling up, which wraps the same way (only immediate-mode streams of
+// more than about 10,000 vertices reach it).
 #pragma once
 
 #include <array>
 #include <cstdint>
+#include <optional>
+
+#include "fixedlight/raster/machine.h"
 
 namespace fl::conformance {
 
@@ -48,8 +55,8 @@ class VboModel {
   // size follows a shrink but not a regrowth within the stored size (vbo_exec_fixup_vertex), so
   // after glColor4f, glColor3f, glColor4f a further glColor3f keeps the last alpha.
   bool attribute(Attribute a, int components, bool inside_begin_end, bool* keeps_stored_tail = nullptr);
-  // glBegin; true when it flushes first.
-  bool begin();
+  // glBegin(mode); true when it flushes first.
+  bool begin(uint32_t mode);
   // glVertex inside glBegin/glEnd (after attribute(kPosition, ...)).
   void vertex() {
     ++stored_;
@@ -72,9 +79,13 @@ class VboModel {
 
   int components(Attribute a) const { return size_[a]; }
   int active_components(Attribute a) const { return active_[a]; }
-  // Upgrades in the middle of a primitive: the reference split the primitive there, the engine
-  // did not.
-  uint32_t unmodelled_splits() const { return unmodelled_splits_; }
+  // The split the last attribute() call made in the open primitive, if it made one (taken once).
+  std::optional<raster::PrimitiveWrap> take_wrap() {
+    auto w = wrap_;
+    wrap_.reset();
+    return w;
+  }
+  uint32_t wraps() const { return wraps_; }  // splits so far
 
  private:
   bool any_attribute() const;
@@ -86,9 +97,16 @@ class VboModel {
   std::array<uint8_t, kAttributes> size_{};    // components stored per vertex (0: not stored)
   std::array<uint8_t, kAttributes> active_{};  // components the last call wrote (active_size)
   uint32_t stored_ = 0;                      // vertices in the buffer since its last flush
-  uint32_t in_primitive_ = 0;                // vertices of the open primitive
+  uint32_t in_primitive_ = 0;                // vertices of the open primitive's section
+  uint32_t mode_ = 0;                        // the open primitive's mode
+  bool section_begins_ = true;               // markers[].begin of the open section
   bool needs_flush_ = false;                 // FLUSH_STORED_VERTICES in ctx->Driver.NeedFlush
-  uint32_t unmodelled_splits_ = 0;
+  std::optional<raster::PrimitiveWrap> wrap_;
+  uint32_t wraps_ = 0;
 };
+
+// How vbo splits an open primitive of `mode` whose section holds `count` vertices (count > 0),
+// with `stored` vertices in the buffer in all (Mesa 22.3 vbo_exec_wrap_buffers, vbo_copy_vertices).
+raster::PrimitiveWrap vbo_wrap(uint32_t mode, uint32_t count, bool section_begins, uint32_t stored);
 
 }  // namespace fl::conformance

@@ -112,6 +112,10 @@ enum Variation : uint32_t {
   // Mesa's glDrawArrays/glDrawElements with GL_VERTEX_ARRAY disabled draw every vertex at the
   // default current position (0, 0, 0, 1) with the other arrays' values (raster::Machine).
   kMesaDrawWithoutVertexArray = 1u << 14,
+  // Mesa's vbo splits a glBegin/glEnd primitive where an attribute call inside it grows the vertex
+  // format: the vertices so far are drawn as a primitive of their own and the primitive goes on
+  // from copies of some of them (conformance::VboModel, raster::Machine::wrap_primitive).
+  kMesaVboWrapSplitsPrimitive = 1u << 15,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.

@@ -117,6 +117,21 @@ struct ProcessedDraw {
   std::size_t size() const { return clip.size(); }
 };
 
+// Where Mesa's vbo splits an open glBegin/glEnd primitive (known reference defect
+// vbo-wrap-splits-primitive; Mesa 22.3 vbo_exec_wrap_buffers, vbo_copy_vertices): the section of
+// the primitive so far is drawn on its own and the primitive goes on from copies of some of its
+// vertices. Indices count the section's vertices, the copies made at an earlier wrap first.
+struct PrimitiveWrap {
+  uint32_t mode = 0;          // the section's mode: a line loop's sections are line strips
+  uint32_t first = 0;         // the section's vertices drawn: [first, first + count)
+  uint32_t count = 0;
+  bool draws = false;         // false where vbo only copies (the buffer holds nothing more)
+  std::array<uint32_t, 3> copied{};  // the section's vertices that start the next, in order
+  uint32_t copies = 0;
+  bool next_begins = true;    // whether the next section still begins the primitive (a loop's
+                              // last section closes onto its first vertex otherwise)
+};
+
 template <Arithmetic A>
 class Machine {
  public:
@@ -213,6 +228,9 @@ class Machine {
   GLError begin(uint32_t mode);
   GLError end(std::optional<ProcessedDraw<A>>* out);
   void vertex(T x, T y, T z, T w);
+  // Known reference defect vbo-wrap-splits-primitive (with its variation only): draws the open
+  // primitive's section as `wrap` says and starts the next section from its copies.
+  void wrap_primitive(const PrimitiveWrap& wrap, std::optional<ProcessedDraw<A>>* out);
   void normal(T x, T y, T z);
   void color(const Vec4f& rgba);
   // Known reference defect color-material-enable-keeps-pending-material: Mesa's vbo copies its
@@ -300,6 +318,7 @@ class Machine {
   Vec4f vbo_current_color_{1, 1, 1, 1};  // the colour Mesa's current state holds (vbo_copy_to_current)
   bool processing_immediate_ = false;  // process() runs for glEnd (else for an array draw)
   uint32_t begin_mode_ = 0;
+  bool section_begins_ = true;  // the open primitive has not been split (wrap_primitive)
   std::vector<PendingVertex> pending_;
   std::vector<lighting::MaterialPair> pending_materials_;  // current material per vertex
   lighting::MaterialMask pending_material_mask_ = 0;       // set by glMaterial in Begin/End
