@@ -851,15 +851,20 @@ GLError Machine<A>::draw_streamed(uint32_t mode, std::size_t count, const std::v
 }
 
 template <Arithmetic A>
+bool Machine<A>::array_draw_specifies_vertices() const {
+  // GL 2.1 2.8: the draw is glArrayElement per index, which specifies a vertex only from the
+  // vertex array: without it nothing is drawn. Known reference defect
+  // draw-without-vertex-array: Mesa draws each vertex at (0, 0, 0, 1); the variation follows it.
+  return vertex_array_.enabled || (variations_ & lighting::kMesaDrawWithoutVertexArray);
+}
+
+template <Arithmetic A>
 GLError Machine<A>::draw_arrays(uint32_t mode, int first, int count,
                                 std::optional<ProcessedDraw<A>>* out) {
   if (in_begin_end_) return GLError::InvalidOperation;
   if (!is_primitive_mode(mode)) return GLError::InvalidEnum;
   if (count < 0) return GLError::InvalidValue;  // GL 2.1: only a negative count is an error
-  // GL 2.1 2.8: the draw is glArrayElement per index, which specifies a vertex only from the
-  // vertex array: without it nothing is drawn. Known reference defect
-  // draw-without-vertex-array: Mesa draws each vertex at (0, 0, 0, 1); the variation follows it.
-  if (!vertex_array_.enabled && !(variations_ & lighting::kMesaDrawWithoutVertexArray)) return GLError::NoError;
+  if (!array_draw_specifies_vertices()) return GLError::NoError;
   if (const auto plan = stream_plan(mode, std::size_t(count), DrawPath::Arrays, 0); !plan.empty())
     return draw_streamed(mode, std::size_t(count), plan, [&](std::size_t k) { return first + int(k); }, first,
                          first + count - 1, out);
@@ -881,10 +886,7 @@ GLError Machine<A>::draw_elements(uint32_t mode, int count, uint32_t type, const
   if (count < 0) return GLError::InvalidValue;
   if (type != GL_UNSIGNED_BYTE && type != GL_UNSIGNED_SHORT && type != GL_UNSIGNED_INT)
     return GLError::InvalidEnum;
-  // GL 2.1 2.8: the draw is glArrayElement per index, which specifies a vertex only from the
-  // vertex array: without it nothing is drawn. Known reference defect
-  // draw-without-vertex-array: Mesa draws each vertex at (0, 0, 0, 1); the variation follows it.
-  if (!vertex_array_.enabled && !(variations_ & lighting::kMesaDrawWithoutVertexArray)) return GLError::NoError;
+  if (!array_draw_specifies_vertices()) return GLError::NoError;
   const std::size_t isz = type_size(type);
   if (static_cast<std::size_t>(count) * isz > bytes) return GLError::NoError;
   auto index_of = [&](std::size_t k) {

@@ -286,6 +286,8 @@ class Machine {
   bool read_element(const ClientArray& a, int i, double out[4], bool immediate) const;
   GLError set_pointer(ClientArray& a, int size, uint32_t type, int stride, const std::byte* data,
                       std::size_t bytes, bool type_legal, bool size_legal, bool normalized);
+  // Whether glDrawArrays/glDrawElements specify vertices now (the vertex array enabled).
+  bool array_draw_specifies_vertices() const;
   // Fetches array element i into a pending vertex; false when out of the bound data.
   bool fetch(int i, PendingVertex* v) const;
 
