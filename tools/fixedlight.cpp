@@ -487,6 +487,7 @@ int run_random(const RandomArgs& a) {
                              c.reason);
     if (!c.written.empty())
       std::cout << fmt::format("  reproducer ({} lines): {}\n", c.reproducer_statements, c.written.string());
+    std::cout.flush();  // a long run's log shows each failure as it is found
   });
   std::size_t bad = 0;
   for (const auto& [name, per] : {std::pair{"llvmpipe", summary.llvmpipe}, std::pair{"softpipe", summary.softpipe}}) {
