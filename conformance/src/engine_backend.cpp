@@ -300,6 +300,13 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
       }
       break;
     }
+    case VboEffect::Begin:
+      // _mesa_Begin isolates attributes set outside glBegin/glEnd (FLUSH_STORED_VERTICES) after
+      // its checks and before the primitive starts: what vbo copies to the current state then is
+      // the material the primitive begins with.
+      if (!inside && raster::is_primitive_mode(static_cast<uint32_t>(c.args[0].integer)) && vbo_.begin_resets())
+        template_reset(true);
+      break;
     case VboEffect::Always:
       if (!inside) {
         vbo_flush();
@@ -326,8 +333,6 @@ void EngineBackend<A>::vbo_after(const Call& c, const StateBefore& before, GLErr
   switch (vbo_effect(c.fn)) {
     case VboEffect::Begin:
       if (error != GLError::NoError) break;
-      // _mesa_Begin isolates attributes set outside glBegin/glEnd: FLUSH_STORED_VERTICES.
-      if (vbo_.begin_resets()) template_reset(true);
       if (vbo_.begin(static_cast<uint32_t>(c.args[0].integer))) flush_pending();
       break;
     case VboEffect::End:

@@ -269,6 +269,10 @@ GLError color_material(LightingState& s, uint32_t face, uint32_t mode, const Vec
   GLError err;
   const MaterialMask mask = color_material_mask(face, mode, &err);
   if (err != GLError::NoError) return err;
+  // Naming the face and mode already set changes nothing, as enabling an enabled
+  // GL_COLOR_MATERIAL does (set_capability): a glMaterial of a tracked property made meanwhile
+  // keeps its value. Mesa's light.c _mesa_ColorMaterial returns early too, before tracking.
+  if (s.color_material.face == face && s.color_material.mode == mode) return GLError::NoError;
   s.color_material.face = face;
   s.color_material.mode = mode;
   s.color_material.tracked = mask;

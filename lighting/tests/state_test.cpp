@@ -159,6 +159,10 @@ TEST_CASE("colour material copies the current colour and masks glMaterial on tra
   REQUIRE(color_material(s, GL_BACK, GL_AMBIENT_AND_DIFFUSE, green) == GLError::NoError);
   CHECK(s.material[kBack].ambient == green);
   CHECK(s.material[kBack].diffuse == green);
+  // Naming the same face and mode again copies nothing (Mesa's _mesa_ColorMaterial returns early;
+  // random seed 1127 met it after vbo's template copy had changed the tracked property).
+  REQUIRE(color_material(s, GL_BACK, GL_AMBIENT_AND_DIFFUSE, red) == GLError::NoError);
+  CHECK(s.material[kBack].diffuse == green);
   // Disabling keeps the last tracked values.
   REQUIRE(set_capability(s, GL_COLOR_MATERIAL, false, red));
   CHECK(s.material[kBack].diffuse == green);
