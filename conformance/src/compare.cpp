@@ -357,16 +357,22 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // amplified power, random seed 527: colours of 1e20, 2.5e-5 relative apart, all clamped to 1).
   if (c.spec_diff.structure_ok && c.spec_diff.out_of_tolerance &&
       (c.float_diff.pass() || (compare_pixels && c.llvmpipe_diff.pass()))) {
-    uint64_t rounded = 0, saturated = 0;
-    for (const VertexDiff::Outside& o : c.spec_diff.outside) rounded += o.z_rounding_only, saturated += o.saturated_only;
+    uint64_t rounded = 0, saturated = 0, slivers = 0;
+    for (const VertexDiff::Outside& o : c.spec_diff.outside) {
+      if (o.facing_rounding) ++slivers;
+      else rounded += o.z_rounding_only, saturated += o.saturated_only;
+    }
     c.spec_diff.z_rounding_by_reference = rounded;
     c.spec_diff.saturated_by_reference = saturated;
-    c.spec_diff.out_of_tolerance -= std::min(rounded + saturated, c.spec_diff.out_of_tolerance);
+    c.spec_diff.facing_by_reference = slivers;
+    c.spec_diff.out_of_tolerance -= std::min(rounded + saturated + slivers, c.spec_diff.out_of_tolerance);
   }
   // The same for the colour sums: where every spec-mode sum outside is saturated on both sides
-  // and the float mode's sums match the reference, GL's clamp gives the same colour.
+  // and the float mode's sums match the reference (against llvmpipe: or the llvmpipe flavour's,
+  // random seed 1800: sums of 1e26 from an amplified power), GL's clamp gives the same colour.
   if (c.spec_sums.out_of_tolerance && c.spec_sums.saturated == c.spec_sums.out_of_tolerance &&
-      c.float_sums.pass() && c.float_diff.pass()) {
+      ((c.float_sums.pass() && c.float_diff.pass()) ||
+       (compare_pixels && llvmpipe_sums.pass() && c.llvmpipe_diff.pass()))) {
     c.spec_sums.saturated_by_reference = c.spec_sums.saturated;
     c.spec_sums.out_of_tolerance = 0;
   }
@@ -378,8 +384,15 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // coordinates come from the JIT's fused viewport multiply-add): where the plain float mode's
   // feedback differs in structure only because a degenerate triangle's facing rests on the last
   // bit of those coordinates, and the llvmpipe flavour matches, the structure is judged by it.
-  c.structure_from_llvmpipe_program = compare_pixels && !c.float_diff.structure_ok && c.llvmpipe_diff.structure_ok &&
-                                      c.llvmpipe_diff.pass();
+  // Likewise where the structure agrees but every vertex outside lies in a sliver on both sides
+  // (Outside::facing_rounding): another sliver of the same fan was kept (random seed 1542: a
+  // cone's apex under a perspective on the modelview stack).
+  const bool float_outside_in_slivers =
+      c.float_diff.structure_ok && c.float_diff.out_of_tolerance &&
+      std::all_of(c.float_diff.outside.begin(), c.float_diff.outside.end(),
+                  [](const VertexDiff::Outside& o) { return o.facing_rounding; });
+  c.structure_from_llvmpipe_program = compare_pixels && (!c.float_diff.structure_ok || float_outside_in_slivers) &&
+                                      c.llvmpipe_diff.structure_ok && c.llvmpipe_diff.pass();
   // The same for colours: against llvmpipe the plain float mode keeps softpipe's order of
   // operations, with a tolerance for llvmpipe's pow approximation, which an amplified power can
   // exceed (random seed 527: (n.h)^114.8 with n.h > 1, 2e-5 relative); the llvmpipe flavour
@@ -453,6 +466,14 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto nearer = [](const VariationTrial& t, uint64_t outside, double difference) {
     return t.vertices_outside < outside || (t.vertices_outside == outside && t.colour_difference < difference);
   };
+  // two-sided-back-material-x-only in pixels alone: every differing pixel's red right and its
+  // coverage the same, in a scene with such a draw (feedback and the colour sums carry no wrong
+  // channel where it is the back secondary colour, which neither shows).
+  const auto pixels_back_x_only = [&](const std::vector<PixelDiff>& frames) {
+    return std::all_of(frames.begin(), frames.end(),
+                       [](const PixelDiff& p) { return p.pass() || (p.max_diff[0] == 0 && p.coverage_mismatches == 0); }) &&
+           draw_inputs.any_draw_has(lighting::kTwoSidedPerVertexBackMaterial);
+  };
   const auto try_variations = [&](uint32_t bits) {
     VariationTrial t;
     EngineOptions with = eo;
@@ -465,10 +486,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     lo_with.llvmpipe_program = true;
     lo_with.feedback_pass_vbo = false;
     std::optional<EngineRun<Arithmetic::Float>> lq;
-    if (compare_pixels && !q.structure_ok) {
+    // Likewise colours apart only above 1 on both sides, by llvmpipe's pow amplified (random seed
+    // 527: colours of 1e28 with the defect color3-keeps-stale-alpha), where the llvmpipe flavour
+    // matches exactly; a colour GL's clamp would tell apart stays the float mode's to judge.
+    const bool amplified_only =
+        !q.outside.empty() && std::all_of(q.outside.begin(), q.outside.end(),
+                                          [](const VertexDiff::Outside& o) { return o.saturated_only; });
+    if (compare_pixels && (!q.structure_ok || (q.structure_ok && amplified_only))) {
       lq = run_engine<Arithmetic::Float>(scene, lo_with);
       VertexDiff lqd = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lq->feedback), compared(ref.feedback));
-      if (lqd.structure_ok) q = std::move(lqd);
+      if (q.structure_ok ? lqd.pass() : lqd.structure_ok) q = std::move(lqd);
     }
     t.structure_ok = q.structure_ok;
     t.vertices_outside = q.out_of_tolerance;
@@ -489,6 +516,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     std::vector<PixelDiff> qp = diff_frames(lq->frames, ref.frames);
     mark_not_comparable(qp, c.not_comparable);
     t.explains = std::all_of(qp.begin(), qp.end(), [](const PixelDiff& p) { return p.pass(); });
+    // Vertices, sums and errors mended, the pixels left with the signature's pattern (random seed
+    // 1868: a projective modelview's normal matrix, and a back specular tracking the colour).
+    t.rest_is_back_x_only = !t.explains && pixels_back_x_only(qp);
     return t;
   };
   const auto defect_with_signature = [&](uint32_t bit) -> const KnownDefect* {
@@ -583,15 +613,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   const auto by_signature = [&]() -> const KnownDefect* {
     if (float_side_differs) {
       if (!c.error_mismatches.empty() || c.engine_frames != c.reference_frames) return nullptr;
-      // The pattern in the vertices, or, where feedback and the colour sums carry no wrong channel
-      // (the back secondary colour, which neither shows), in the pixels alone: every differing
-      // pixel's red right and its coverage the same, in a scene with such a draw.
-      const bool pixels_only = c.float_diff.pass() && c.float_sums.out_of_tolerance == 0 && !pixels_pass &&
-                               std::all_of(c.pixels.begin(), c.pixels.end(), [](const PixelDiff& p) {
-                                 return p.pass() || (p.max_diff[0] == 0 && p.coverage_mismatches == 0);
-                               });
+      // The pattern in the vertices, or in the pixels alone (pixels_back_x_only).
+      const bool pixels_only = c.float_diff.pass() && c.float_sums.out_of_tolerance == 0 && !pixels_pass;
       if (pixels_only) {
-        if (!draw_inputs.any_draw_has(lighting::kTwoSidedPerVertexBackMaterial)) return nullptr;
+        if (!pixels_back_x_only(c.pixels)) return nullptr;
       } else if (!float_outside_is_back_x_only(c.float_diff, draw_inputs)) {
         return nullptr;
       }
@@ -622,7 +647,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                               "arithmetic matches them",
                               c.float_diff.out_of_tolerance);
     if (c.structure_from_llvmpipe_program)
-      c.reason += "; the float mode's feedback differs in structure (a degenerate triangle's facing rests on the last "
+      c.reason += "; the float mode's feedback differs in structure or in which sliver it keeps (a degenerate triangle's facing rests on the last "
                   "bit of its window coordinates, which llvmpipe's JIT computes with a fused multiply-add), the float "
                   "mode with llvmpipe's program arithmetic matches it exactly";
     // Never a silent pass: say what was not compared.
@@ -640,6 +665,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason += fmt::format("; {} vertices' z differs in the spec mode by the reference's float transform and "
                               "clipping only (the float mode, computing as it does, matches them)",
                               c.spec_diff.z_rounding_by_reference);
+    if (c.spec_diff.facing_by_reference)
+      c.reason += fmt::format("; {} vertices lie in slivers whose winding is below float resolution, where the "
+                              "reference's rounding chose which to cull or which face to take (the float mode "
+                              "matches them)",
+                              c.spec_diff.facing_by_reference);
   } else if (c.defect && !c.defect->variation_for(std::string(driver_name(options.driver)))) {
     c.verdict = Verdict::KnownDefect;
     // Some defects are the reference's single-precision arithmetic itself: the float mode,
@@ -733,6 +763,10 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
     os << fmt::format("  {} vertices' colours differ only above 1, where GL's clamp makes them equal (the float mode "
                       "matches them)\n",
                       d.saturated_by_reference);
+  if (d.facing_by_reference)
+    os << fmt::format("  {} vertices lie in slivers whose winding is below float resolution, culled or faced by the "
+                      "reference's rounding (the float mode matches them)\n",
+                      d.facing_by_reference);
   if (!d.structure_ok) {
     os << fmt::format("  {:<6} structure differs: {}\n", label, d.structure_message);
     return;
@@ -798,6 +832,7 @@ nlohmann::json stats_json(const VertexDiff& d) {
   j["undefined_by_gl"] = d.undefined_by_gl;
   j["z_rounding_by_reference"] = d.z_rounding_by_reference;
   j["saturated_by_reference"] = d.saturated_by_reference;
+  j["facing_by_reference"] = d.facing_by_reference;
   for (int q = 0; q < kQuantities; ++q) {
     const QuantityStats& s = d.stats[q];
     j["quantities"][std::string(quantity_name(q))] = {

@@ -119,6 +119,15 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       diff.structure_message = os.str();
       return diff;
     }
+    // A sliver both sides: the engine's winding is below float resolution (the spec mode says so
+    // as it decides it; the float mode's own positions tell), and so is the reference's.
+    const auto below = [](const auto& t) {
+      return raster::winding_below_float_resolution(double(t.v[0].window.x), double(t.v[0].window.y),
+                                                    double(t.v[1].window.x), double(t.v[1].window.y),
+                                                    double(t.v[2].window.x), double(t.v[2].window.y));
+    };
+    const bool sliver = e.token == raster::FeedbackToken::Polygon && e.count == 3 &&
+                        (mode == Arithmetic::Spec ? e.winding_ambiguous : below(e)) && below(r);
     for (int k = 0; k < e.count; ++k) {
       VertexPair p;
       p.item = i;
@@ -179,7 +188,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       if (bad || colour_bad) {
         diff.outside.push_back(
             {p.draw, p.stream_index, !bad, red_within && !p.engine.color_stale, bad && !colour_bad && z_rounding,
-             !bad && colour_bad && saturated && !p.engine.color_stale});
+             !bad && colour_bad && saturated && !p.engine.color_stale, sliver, bad && !colour_bad});
         ++diff.out_of_tolerance;
         if (diff.violations.size() < 8) {
           std::ostringstream os;

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "fixedlight/lighting/fp_env.h"
+#include "fixedlight/raster/raster_constants.h"
 
 namespace fl::raster {
 
@@ -32,15 +33,7 @@ Winding<Scalar<A>> winding(const PostVertex<Scalar<A>>& a, const PostVertex<Scal
   using T = Scalar<A>;
   Winding<T> w{triangle_det(a, b, c), false};
   if constexpr (A == Arithmetic::Spec) {
-    const T ex = a.window.x - c.window.x, ey = a.window.y - c.window.y;
-    const T fx = b.window.x - c.window.x, fy = b.window.y - c.window.y;
-    // Moving each vertex by delta (the resolution of float window coordinates here) changes
-    // the determinant by at most about 2 delta (|ex| + |ey| + |fx| + |fy|).
-    T extent = 0;
-    for (const auto* v : {&a, &b, &c}) extent = std::max({extent, std::fabs(v->window.x), std::fabs(v->window.y)});
-    const T delta = extent * T(1.0 / (1 << 22));  // two float ulps of the largest coordinate
-    const T sensitivity = 2 * delta * (std::fabs(ex) + std::fabs(ey) + std::fabs(fx) + std::fabs(fy));
-    if (std::fabs(w.det) <= sensitivity) {
+    if (winding_below_float_resolution(a.window.x, a.window.y, b.window.x, b.window.y, c.window.x, c.window.y)) {
       // The float determinant of the float positions (draw_pipe_cull.c's arithmetic).
       const float fex = float(a.window.x) - float(c.window.x), fey = float(a.window.y) - float(c.window.y);
       const float ffx = float(b.window.x) - float(c.window.x), ffy = float(b.window.y) - float(c.window.y);
@@ -52,6 +45,16 @@ Winding<Scalar<A>> winding(const PostVertex<Scalar<A>>& a, const PostVertex<Scal
 }
 
 }  // namespace
+
+bool winding_below_float_resolution(double ax, double ay, double bx, double by, double cx, double cy) {
+  const double ex = ax - cx, ey = ay - cy, fx = bx - cx, fy = by - cy;
+  // Moving each vertex by delta (the resolution of float window coordinates here) changes the
+  // determinant by at most about 2 delta (|ex| + |ey| + |fx| + |fy|).
+  const double extent = std::max({std::fabs(ax), std::fabs(ay), std::fabs(bx), std::fabs(by), std::fabs(cx), std::fabs(cy)});
+  const double delta = extent * kFloatWindowResolution;
+  const double sensitivity = 2 * delta * (std::fabs(ex) + std::fabs(ey) + std::fabs(fx) + std::fabs(fy));
+  return std::fabs(ex * fy - ey * fx) <= sensitivity;
+}
 
 template <Arithmetic A>
 void FeedbackEmitter<A>::pass_through(float value) {
@@ -168,6 +171,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         FeedbackItem<T> item;
         item.token = FeedbackToken::Polygon;
         item.draw_index = d.draw_index;
+        item.winding_ambiguous = wind.ambiguous;
         for (int k = 0; k < 3; ++k) emit_vertex(item, v[k], alt ? &other[k] : nullptr);
         items_.push_back(item);
         continue;
@@ -179,6 +183,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         FeedbackItem<T> item;
         item.token = FeedbackToken::Polygon;
         item.draw_index = d.draw_index;
+        item.winding_ambiguous = wind.ambiguous;
         for (const auto& x : v) emit_vertex(item, x);
         items_.push_back(item);
       } else if (mode == GL_LINE) {

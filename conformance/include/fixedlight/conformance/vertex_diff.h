@@ -64,6 +64,11 @@ struct VertexDiff {
     bool z_rounding_only = false;
     // Every colour channel outside has both values at or above 1: GL's clamp makes them equal.
     bool saturated_only = false;
+    // It lies in a polygon whose winding is below float resolution in the engine's spec mode and
+    // in the reference (raster::winding_below_float_resolution): which such sliver is culled, or
+    // which face or polygon mode it takes, is the reference's rounding.
+    bool facing_rounding = false;
+    bool position_only = false;  // its colour is within tolerance, its window position is not
   };
   std::vector<Outside> outside;
   // Of the spec mode's vertices outside tolerance, those whose value GL leaves undefined
@@ -79,6 +84,11 @@ struct VertexDiff {
   // clamp, the unclamped values apart by the reference's float rounding, amplified (a high power
   // of n.h > 1). Counted here and taken out of out_of_tolerance by compare.
   uint64_t saturated_by_reference = 0;
+  // Of the spec mode's vertices outside tolerance, those in polygons whose winding is below float
+  // resolution on both sides (Outside::facing_rounding), where the float mode matches: the
+  // reference's rounding chose which sliver to keep (random seed 1694: the slivers at the
+  // teapot's pole). Counted here and taken out of out_of_tolerance by compare.
+  uint64_t facing_by_reference = 0;
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }
 };

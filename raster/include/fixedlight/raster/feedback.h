@@ -37,8 +37,16 @@ struct FeedbackItem {
   uint8_t count = 0;         // vertices used in v
   float pass_through = 0.0f; // glPassThrough value
   uint32_t draw_index = 0;   // the draw that made it
+  // Spec mode: a polygon from a triangle whose winding is below float resolution, so that its
+  // culling, face and polygon mode were decided as float window coordinates would decide them,
+  // not as the reference's own rounding did.
+  bool winding_ambiguous = false;
   FeedbackVertex<T> v[3];
 };
+
+// Whether a triangle's winding (window coordinates) is below the resolution of float window
+// coordinates (kFloatWindowResolution): moving its vertices by that much can change its sign.
+bool winding_below_float_resolution(double ax, double ay, double bx, double by, double cx, double cy);
 
 // Runs the feedback pipeline over draws in order. The stipple-reset state carries from one
 // draw to the next, as Mesa's feedback stage keeps it.

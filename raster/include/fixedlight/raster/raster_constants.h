@@ -7,6 +7,11 @@
 
 namespace fl::raster {
 
+// The resolution of the reference's float window coordinates, relative to the largest coordinate
+// of a triangle: two float ulps. A winding whose determinant moving each vertex by that much can
+// change is below float resolution: the reference's rounding decides it (feedback.h).
+inline constexpr double kFloatWindowResolution = 1.0 / (1 << 22);
+
 // Triangle vertices snap to 1/256 pixel (lp_rast.h FIXED_ORDER = 8).
 inline constexpr int kSubpixelBits = 8;
 inline constexpr int kSubpixelOne = 1 << kSubpixelBits;
