@@ -319,3 +319,55 @@ TEST_CASE("spec-mode colours that differ only above 1 are the reference's amplif
     CHECK_THAT(c.reason, Catch::Contains("GL's clamp makes them equal"));
   }
 }
+
+TEST_CASE("random seeds 1001-2000: slivers, vbo's split and flushes, a variation with the signature in pixels",
+          "[conformance][defects]") {
+  const auto named = [](const fc::SceneComparison& c, const std::string& id) {
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    CHECK(c.defect->id == id);
+  };
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    // The teapot's pole: which sliver the reference culls is its rounding; the spec mode keeps
+    // others, the float mode the same.
+    const fc::SceneComparison poles = compare_corpus("teapot_pole_slivers.scn", driver);
+    INFO(poles.reason);
+    CHECK(poles.verdict == fc::Verdict::Pass);
+    CHECK(poles.float_diff.pass());
+    CHECK(poles.spec_diff.facing_by_reference > 0);
+    CHECK(poles.spec_diff.out_of_tolerance == 0);
+    // A primitive split where its vertex format grows; the material vbo copies at glBegin; a
+    // glColorMaterial naming what is set.
+    named(compare_corpus("defect_vbo_wrap_splits_primitive.scn", driver), "vbo-wrap-splits-primitive");
+    named(compare_corpus("pending_material_begin_reset.scn", driver), "color-material-enable-keeps-pending-material");
+    named(compare_corpus("redundant_color_material_pending.scn", driver),
+          "color-material-enable-keeps-pending-material");
+    named(compare_corpus("amplified_pow_color3_alpha.scn", driver), "color3-keeps-stale-alpha");
+  }
+  {
+    // Another apex sliver kept by the plain float mode; llvmpipe's arithmetic keeps the same.
+    const fc::SceneComparison c = compare_corpus("cone_apex_slivers_projective.scn", fc::Driver::Llvmpipe);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::Pass);
+    CHECK(c.float_diff.structure_ok);
+    CHECK(c.float_diff.out_of_tolerance > 0);
+    CHECK(c.structure_from_llvmpipe_program);
+  }
+  {
+    // Colour sums near 1e26: the spec mode's are apart above 1 only, the llvmpipe flavour's exact.
+    const fc::SceneComparison c = compare_corpus("amplified_pow_rescale_sums.scn", fc::Driver::Llvmpipe);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::Pass);
+    CHECK(c.spec_sums.saturated_by_reference > 0);
+    CHECK(c.sums_from_llvmpipe_program);
+  }
+  {
+    // The variation mends the vertices, the signature's pattern is left in the pixels.
+    const fc::SceneComparison c = compare_corpus("projective_normals_back_x_only_pixels.scn", fc::Driver::Llvmpipe);
+    named(c, "normal-matrix-4x4-inverse");
+    REQUIRE(c.second_defect != nullptr);
+    CHECK(c.second_defect->id == "two-sided-back-material-x-only");
+    CHECK(c.second_by_signature);
+  }
+}
