@@ -28,6 +28,7 @@ bool VboModel::attribute(Attribute a, int components, bool inside_begin_end, boo
   const bool splits = inside_begin_end && in_primitive_ > 0;
   if (splits) {
     wrap_ = vbo_wrap(mode_, in_primitive_, section_begins_, stored_);
+    wrap_->color_in_format = size_[kColor] > 0;  // the section's vertices, before this upgrade
     ++wraps_;
   }
   // Outside glBegin/glEnd, an attribute new to a buffer of more than 8 vertices starts a fresh

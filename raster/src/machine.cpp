@@ -487,7 +487,10 @@ void Machine<A>::wrap_primitive(const PrimitiveWrap& wrap, std::optional<Process
     const std::vector<PendingVertex> section(pending_.begin() + wrap.first,
                                              pending_.begin() + wrap.first + wrap.count);
     processing_immediate_ = true;
+    const bool color_in_format = vbo_color_in_format_;
+    vbo_color_in_format_ = wrap.color_in_format;
     process(wrap.mode, section, pending_materials_, pending_material_mask_, out);
+    vbo_color_in_format_ = color_in_format;
     processing_immediate_ = false;
   }
   std::vector<PendingVertex> next;

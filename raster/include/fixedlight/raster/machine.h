@@ -130,6 +130,9 @@ struct PrimitiveWrap {
   uint32_t copies = 0;
   bool next_begins = true;    // whether the next section still begins the primitive (a loop's
                               // last section closes onto its first vertex otherwise)
+  // Whether the section's vertices carry a colour: vbo's format before the upgrade. Without one
+  // Mesa's fragment program reads the current colour as a constant (ProcessedDraw::color_constant).
+  bool color_in_format = true;
 };
 
 template <Arithmetic A>
