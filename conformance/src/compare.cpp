@@ -486,13 +486,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     lo_with.llvmpipe_program = true;
     lo_with.feedback_pass_vbo = false;
     std::optional<EngineRun<Arithmetic::Float>> lq;
-    // Likewise colours apart only above 1 on both sides, by llvmpipe's pow amplified (random seed
-    // 527: colours of 1e28 with the defect color3-keeps-stale-alpha), where the llvmpipe flavour
-    // matches exactly; a colour GL's clamp would tell apart stays the float mode's to judge.
-    const bool amplified_only =
-        !q.outside.empty() && std::all_of(q.outside.begin(), q.outside.end(),
-                                          [](const VertexDiff::Outside& o) { return o.saturated_only; });
-    if (compare_pixels && (!q.structure_ok || (q.structure_ok && amplified_only))) {
+    // Likewise where every vertex left outside lies in a sliver (another kept, or one culled on
+    // one side only) or has colours apart only above 1 on both sides, by llvmpipe's pow amplified
+    // (random seed 527: colours of 1e28 with the defect color3-keeps-stale-alpha), and the
+    // llvmpipe flavour matches exactly; a colour GL's clamp would tell apart stays the float
+    // mode's to judge.
+    const bool rounding_only =
+        !q.outside.empty() && std::all_of(q.outside.begin(), q.outside.end(), [](const VertexDiff::Outside& o) {
+          return o.saturated_only || o.facing_rounding;
+        });
+    if (compare_pixels && (!q.structure_ok || rounding_only)) {
       lq = run_engine<Arithmetic::Float>(scene, lo_with);
       VertexDiff lqd = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lq->feedback), compared(ref.feedback));
       if (q.structure_ok ? lqd.pass() : lqd.structure_ok) q = std::move(lqd);

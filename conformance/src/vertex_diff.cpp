@@ -104,13 +104,57 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
   VertexDiff diff;
   diff.mode = mode;
   diff.driver = driver;
-  const std::size_t n = std::min(engine.size(), reference.size());
-  for (std::size_t i = 0; i < n; ++i) {
+  // A triangle whose winding is below float resolution (raster::winding_below_float_resolution):
+  // the engine's spec mode says so as it decides it, the float modes' positions tell.
+  const auto below = [](const auto& t) {
+    return t.token == raster::FeedbackToken::Polygon && t.count == 3 &&
+           raster::winding_below_float_resolution(double(t.v[0].window.x), double(t.v[0].window.y),
+                                                  double(t.v[1].window.x), double(t.v[1].window.y),
+                                                  double(t.v[2].window.x), double(t.v[2].window.y));
+  };
+  const auto engine_sliver = [&](std::size_t k) {
+    const auto& t = engine[k];
+    return t.token == raster::FeedbackToken::Polygon && t.count == 3 &&
+           (mode == Arithmetic::Spec ? t.winding_ambiguous : below(t));
+  };
+  const auto reference_sliver = [&](std::size_t k) { return below(reference[k]); };
+  const auto same_place = [](const auto& a, const auto& b) {
+    if (a.token != b.token || a.count != b.count) return false;
+    for (int k = 0; k < a.count; ++k)
+      if (!(std::fabs(double(a.v[k].window.x) - double(b.v[k].window.x)) <= kWindowXY.value &&
+            std::fabs(double(a.v[k].window.y) - double(b.v[k].window.y)) <= kWindowXY.value))
+        return false;
+    return true;
+  };
+  // A sliver one side only: the rounding that decides its winding culled it on the other side.
+  // Its vertices count as outside tolerance, in a sliver (Outside::facing_rounding), and the two
+  // streams go on in step.
+  const auto unpaired = [&](const auto& t) {
+    for (int k = 0; k < t.count; ++k) {
+      diff.outside.push_back({t.draw_index, t.v[k].source, false, false, false, false, true, false});
+      ++diff.out_of_tolerance;
+      ++diff.vertices;
+    }
+  };
+  std::size_t i = 0, j = 0;
+  for (; i < engine.size() && j < reference.size(); ++i, ++j) {
+    if (!same_place(engine[i], reference[j])) {
+      if (engine_sliver(i) && i + 1 < engine.size() && same_place(engine[i + 1], reference[j])) {
+        unpaired(engine[i]);
+        --j;  // the reference token waits for the engine's next
+        continue;
+      }
+      if (reference_sliver(j) && j + 1 < reference.size() && same_place(engine[i], reference[j + 1])) {
+        unpaired(reference[j]);
+        --i;
+        continue;
+      }
+    }
     const auto& e = engine[i];
-    const auto& r = reference[i];
+    const auto& r = reference[j];
     if (e.token != r.token || (e.token == raster::FeedbackToken::PassThrough && e.pass_through != r.pass_through)) {
       std::ostringstream os;
-      os << "token " << i << " differs: engine " << token_name(e.token);
+      os << "token " << j << " differs: engine " << token_name(e.token);
       if (e.token == raster::FeedbackToken::PassThrough) os << " " << e.pass_through;
       os << ", reference " << token_name(r.token);
       if (r.token == raster::FeedbackToken::PassThrough) os << " " << r.pass_through;
@@ -119,18 +163,11 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       diff.structure_message = os.str();
       return diff;
     }
-    // A sliver both sides: the engine's winding is below float resolution (the spec mode says so
-    // as it decides it; the float mode's own positions tell), and so is the reference's.
-    const auto below = [](const auto& t) {
-      return raster::winding_below_float_resolution(double(t.v[0].window.x), double(t.v[0].window.y),
-                                                    double(t.v[1].window.x), double(t.v[1].window.y),
-                                                    double(t.v[2].window.x), double(t.v[2].window.y));
-    };
-    const bool sliver = e.token == raster::FeedbackToken::Polygon && e.count == 3 &&
-                        (mode == Arithmetic::Spec ? e.winding_ambiguous : below(e)) && below(r);
+    // A sliver both sides: another sliver of the same fan kept, at the same place in the stream.
+    const bool sliver = engine_sliver(i) && reference_sliver(j);
     for (int k = 0; k < e.count; ++k) {
       VertexPair p;
-      p.item = i;
+      p.item = j;  // the reference's token, as reports name it
       p.slot = k;
       p.draw = r.draw_index;
       p.stream_index = e.v[k].source;
@@ -193,7 +230,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         if (diff.violations.size() < 8) {
           std::ostringstream os;
           os.precision(9);
-          os << "draw " << p.draw << " token " << i << " vertex " << k << " (stream index " << p.stream_index
+          os << "draw " << p.draw << " token " << j << " vertex " << k << " (stream index " << p.stream_index
              << "): engine xyz " << p.engine.window << " rgba " << p.engine.color << ", reference xyz "
              << p.reference.window << " rgba " << p.reference.color;
           diff.violations.push_back(os.str());
@@ -201,13 +238,16 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       }
     }
   }
-  if (engine.size() != reference.size() && diff.structure_ok) {
+  // Slivers left over at the end are unpaired too.
+  for (; i < engine.size() && engine_sliver(i); ++i) unpaired(engine[i]);
+  for (; j < reference.size() && reference_sliver(j); ++j) unpaired(reference[j]);
+  if ((i < engine.size() || j < reference.size()) && diff.structure_ok) {
     std::ostringstream os;
     os << "the engine wrote " << engine.size() << " feedback tokens, the reference " << reference.size();
-    if (n < reference.size()) os << "; the reference continues with " << token_name(reference[n].token)
-                                 << " in draw " << reference[n].draw_index;
-    if (n < engine.size()) os << "; the engine continues with " << token_name(engine[n].token)
-                              << " in draw " << engine[n].draw_index;
+    if (j < reference.size()) os << "; the reference continues with " << token_name(reference[j].token)
+                                 << " in draw " << reference[j].draw_index;
+    if (i < engine.size()) os << "; the engine continues with " << token_name(engine[i].token)
+                              << " in draw " << engine[i].draw_index;
     diff.structure_ok = false;
     diff.structure_message = os.str();
   }

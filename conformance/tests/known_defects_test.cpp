@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -252,7 +253,10 @@ TEST_CASE("random-scene classes: the signature in pixels, pairs in colour sums, 
     // A variation judged with llvmpipe's program arithmetic where the structure rests on it.
     const fc::SceneComparison c = compare_corpus("cull_teapot_pending_material.scn", fc::Driver::Llvmpipe);
     INFO(c.reason);
-    CHECK_FALSE(c.float_diff.structure_ok);
+    // The streams line up once the slivers culled on one side only are left unpaired.
+    CHECK(c.float_diff.structure_ok);
+    CHECK(std::any_of(c.float_diff.outside.begin(), c.float_diff.outside.end(),
+                      [](const fc::VertexDiff::Outside& o) { return o.facing_rounding; }));
     CHECK(c.verdict == fc::Verdict::KnownDefect);
     REQUIRE(c.defect != nullptr);
     CHECK(c.defect->id == "color-material-enable-keeps-pending-material");

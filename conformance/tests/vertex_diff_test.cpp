@@ -1,0 +1,83 @@
+// The vertex diff's alignment of the two feedback streams around slivers: triangles whose winding
+// is below float resolution, which one side may cull and the other keep.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <vector>
+
+#include "fixedlight/conformance/vertex_diff.h"
+
+namespace fc = fl::conformance;
+using fl::raster::FeedbackItem;
+using fl::raster::FeedbackToken;
+
+namespace {
+
+template <class T>
+FeedbackItem<T> triangle(double ax, double ay, double bx, double by, double cx, double cy) {
+  FeedbackItem<T> t;
+  t.token = FeedbackToken::Polygon;
+  t.count = 3;
+  const double xy[3][2] = {{ax, ay}, {bx, by}, {cx, cy}};
+  for (int k = 0; k < 3; ++k) {
+    t.v[k].window = {T(xy[k][0]), T(xy[k][1]), T(0.5)};
+    t.v[k].color = {T(1), T(1), T(1), T(1)};
+  }
+  return t;
+}
+
+// Two vertices 1e-6 pixel apart at (40, 30), the third 5 pixels away: its winding is below float
+// resolution there (two float ulps of 40 are 1e-5).
+template <class T>
+FeedbackItem<T> sliver() {
+  return triangle<T>(40.0, 30.0, 45.0, 33.0, 40.000001, 30.0);
+}
+
+template <class T>
+std::vector<FeedbackItem<T>> stream(bool with_sliver) {
+  std::vector<FeedbackItem<T>> s{triangle<T>(1, 1, 10, 1, 1, 10)};
+  if (with_sliver) s.push_back(sliver<T>());
+  s.push_back(triangle<T>(20, 20, 30, 20, 20, 30));
+  return s;
+}
+
+bool all_in_slivers(const fc::VertexDiff& d) {
+  return std::all_of(d.outside.begin(), d.outside.end(), [](const fc::VertexDiff::Outside& o) { return o.facing_rounding; });
+}
+
+}  // namespace
+
+TEST_CASE("vertex diff: a sliver kept on one side only leaves the streams in step", "[conformance][diff]") {
+  const auto reference_without = stream<float>(false), reference_with = stream<float>(true);
+  // The float mode keeps a sliver the reference culled, and the other way round.
+  const fc::VertexDiff kept = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, stream<float>(true), reference_without);
+  CHECK(kept.structure_ok);
+  CHECK(kept.out_of_tolerance == 3);
+  CHECK(all_in_slivers(kept));
+  const fc::VertexDiff culled = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, stream<float>(false), reference_with);
+  CHECK(culled.structure_ok);
+  CHECK(culled.out_of_tolerance == 3);
+  CHECK(all_in_slivers(culled));
+  // The spec mode's own word decides its side: a sliver it did not call ambiguous is a triangle.
+  auto spec = stream<double>(true);
+  const fc::VertexDiff unmarked = fc::diff_vertices(fl::Arithmetic::Spec, fc::Driver::Softpipe, spec, reference_without);
+  CHECK_FALSE(unmarked.structure_ok);
+  spec[1].winding_ambiguous = true;
+  const fc::VertexDiff marked = fc::diff_vertices(fl::Arithmetic::Spec, fc::Driver::Softpipe, spec, reference_without);
+  CHECK(marked.structure_ok);
+  CHECK(all_in_slivers(marked));
+}
+
+TEST_CASE("vertex diff: an extra triangle that is no sliver is a structure difference", "[conformance][diff]") {
+  auto engine = stream<float>(false);
+  engine.insert(engine.begin() + 1, triangle<float>(5, 5, 15, 5, 5, 15));  // a real area
+  const fc::VertexDiff d = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, engine, stream<float>(false));
+  CHECK_FALSE(d.structure_ok);
+  // Two different slivers at the same place: paired, their vertices in slivers.
+  auto a = stream<float>(true), b = stream<float>(true);
+  b[1] = triangle<float>(40.0, 30.0, 35.0, 34.0, 40.000001, 30.0);
+  const fc::VertexDiff swapped = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, a, b);
+  CHECK(swapped.structure_ok);
+  CHECK(swapped.out_of_tolerance > 0);
+  CHECK(all_in_slivers(swapped));
+}
