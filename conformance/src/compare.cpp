@@ -766,6 +766,10 @@ void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
     os << fmt::format("  {} vertices' colours differ only above 1, where GL's clamp makes them equal (the float mode "
                       "matches them)\n",
                       d.saturated_by_reference);
+  if (d.clip_rotations)
+    os << fmt::format("  {} clipped triangles match from another starting vertex (where the clipper began; GL does not "
+                      "order a clipped polygon's vertices)\n",
+                      d.clip_rotations);
   if (d.facing_by_reference)
     os << fmt::format("  {} vertices lie in slivers whose winding is below float resolution, culled or faced by the "
                       "reference's rounding (the float mode matches them)\n",
@@ -836,6 +840,7 @@ nlohmann::json stats_json(const VertexDiff& d) {
   j["z_rounding_by_reference"] = d.z_rounding_by_reference;
   j["saturated_by_reference"] = d.saturated_by_reference;
   j["facing_by_reference"] = d.facing_by_reference;
+  j["clip_rotations"] = d.clip_rotations;
   for (int q = 0; q < kQuantities; ++q) {
     const QuantityStats& s = d.stats[q];
     j["quantities"][std::string(quantity_name(q))] = {

@@ -98,6 +98,34 @@ void note_worst_color(std::vector<VertexPair>& worst, const VertexPair& p) {
 
 }  // namespace
 
+// The rotation (0, 1 or 2) that pairs a triangle's vertices with the reference's within tolerance
+// where the plain pairing does not, for triangles that hold a vertex made by clipping; 0 otherwise.
+template <class T>
+int clip_rotation(Arithmetic mode, Driver driver, const raster::FeedbackItem<T>& e, const raster::FeedbackItem<float>& r) {
+  if (e.token != raster::FeedbackToken::Polygon || e.count != 3 || r.count != 3) return 0;
+  bool clipped = false;
+  for (int k = 0; k < 3; ++k) clipped = clipped || e.v[k].source < 0 || r.v[k].source < 0;
+  if (!clipped) return 0;
+  const double z_bound = mode == Arithmetic::Spec ? kSpecWindowZ.value : kWindowZ.value;
+  const auto within = [&](int rot) {
+    for (int k = 0; k < 3; ++k) {
+      const auto& a = e.v[k];
+      const auto& b = r.v[(k + rot) % 3];
+      if (!(std::fabs(double(a.window.x) - double(b.window.x)) <= kWindowXY.value &&
+            std::fabs(double(a.window.y) - double(b.window.y)) <= kWindowXY.value &&
+            std::fabs(double(a.window.z) - double(b.window.z)) <= z_bound))
+        return false;
+      for (int c = 0; c < 4; ++c)
+        if (!color_within(mode, driver, double(a.color[c]), b.color[c])) return false;
+    }
+    return true;
+  };
+  if (within(0)) return 0;
+  for (int rot = 1; rot < 3; ++rot)
+    if (within(rot)) return rot;
+  return 0;
+}
+
 template <class T>
 VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raster::FeedbackItem<T>>& engine,
                          const std::vector<raster::FeedbackItem<float>>& reference) {
@@ -165,7 +193,13 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
     }
     // A sliver both sides: another sliver of the same fan kept, at the same place in the stream.
     const bool sliver = engine_sliver(i) && reference_sliver(j);
+    // A clipped triangle may start at another of its vertices: where a vertex lies on a clip
+    // plane, which side rounding puts it on decides where the clipper's polygon begins, and GL
+    // does not order a clipped polygon's vertices (GL 2.1 section 2.12). Paired in the rotation that matches.
+    const int rot = clip_rotation(mode, driver, e, r);
+    diff.clip_rotations += rot != 0;
     for (int k = 0; k < e.count; ++k) {
+      const auto& rv = r.v[(k + rot) % e.count];
       VertexPair p;
       p.item = j;  // the reference's token, as reports name it
       p.slot = k;
@@ -182,12 +216,12 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         const Vec4d other = cast4<double>(e.v[k].other_face_color);
         double d_own = 0, d_other = 0;
         for (int c = 0; c < 4; ++c) {
-          d_own = std::max(d_own, std::fabs(p.engine.color[c] - double(r.v[k].color[c])));
-          d_other = std::max(d_other, std::fabs(other[c] - double(r.v[k].color[c])));
+          d_own = std::max(d_own, std::fabs(p.engine.color[c] - double(rv.color[c])));
+          d_other = std::max(d_other, std::fabs(other[c] - double(rv.color[c])));
         }
         if (d_other < d_own) p.engine.color = other;
       }
-      p.reference = r.v[k];
+      p.reference = rv;
       ++diff.vertices;
       bool bad = false, colour_bad = false, red_within = true, saturated = true;
       for (int q = kX; q <= kZ; ++q) diff.stats[q].add(p.engine.window[q], p.reference.window[q]);

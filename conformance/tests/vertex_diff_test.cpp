@@ -22,6 +22,7 @@ FeedbackItem<T> triangle(double ax, double ay, double bx, double by, double cx, 
   for (int k = 0; k < 3; ++k) {
     t.v[k].window = {T(xy[k][0]), T(xy[k][1]), T(0.5)};
     t.v[k].color = {T(1), T(1), T(1), T(1)};
+    t.v[k].source = k;  // an original vertex (-1 would be one made by clipping)
   }
   return t;
 }
@@ -80,4 +81,16 @@ TEST_CASE("vertex diff: an extra triangle that is no sliver is a structure diffe
   CHECK(swapped.structure_ok);
   CHECK(swapped.out_of_tolerance > 0);
   CHECK(all_in_slivers(swapped));
+}
+
+TEST_CASE("vertex diff: a clipped triangle may start at another vertex, an unclipped one may not", "[conformance][diff]") {
+  std::vector<FeedbackItem<float>> engine{triangle<float>(1, 1, 10, 1, 1, 10)};
+  std::vector<FeedbackItem<float>> reference{triangle<float>(1, 10, 1, 1, 10, 1)};  // the same, begun at the third
+  const fc::VertexDiff unclipped = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Softpipe, engine, reference);
+  CHECK(unclipped.out_of_tolerance == 3);
+  CHECK(unclipped.clip_rotations == 0);
+  reference[0].v[0].source = -1;  // made by the clipper
+  const fc::VertexDiff clipped = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Softpipe, engine, reference);
+  CHECK(clipped.pass());
+  CHECK(clipped.clip_rotations == 1);
 }

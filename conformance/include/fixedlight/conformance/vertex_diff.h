@@ -89,6 +89,10 @@ struct VertexDiff {
   // reference's rounding chose which sliver to keep (random seed 1694: the slivers at the
   // teapot's pole). Counted here and taken out of out_of_tolerance by compare.
   uint64_t facing_by_reference = 0;
+  // Clipped triangles whose vertices match the reference's from another starting vertex (the
+  // clipper began elsewhere, a vertex on a clip plane put on its other side by rounding; GL does
+  // not order a clipped polygon's vertices): compared in that order, counted here.
+  uint64_t clip_rotations = 0;
   std::vector<std::string> violations;  // the first few, readable
   bool pass() const { return structure_ok && out_of_tolerance == 0; }
 };
