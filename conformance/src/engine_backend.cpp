@@ -94,7 +94,8 @@ void EngineBackend<A>::flush_pending() {
 }
 
 template <Arithmetic A>
-void EngineBackend<A>::vbo_wrapped() {
+void EngineBackend<A>::vbo_attribute(VboModel::Attribute a, int components, bool inside, bool* keeps_stored_tail) {
+  if (vbo_.attribute(a, components, inside, keeps_stored_tail)) flush_pending();
   const auto wrap = vbo_.take_wrap();
   if (!wrap) return;
   // vbo-wrap-splits-primitive: vbo draws the open primitive's section with what it stored before
@@ -253,10 +254,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
   before->outside_begin_end = !inside;
   switch (vbo_effect(c.fn)) {
     case VboEffect::Attribute: {
-      auto attribute = [&](VboModel::Attribute a, int components) {
-        if (vbo_.attribute(a, components, inside)) flush_pending();
-        vbo_wrapped();
-      };
+      auto attribute = [&](VboModel::Attribute a, int components) { vbo_attribute(a, components, inside); };
       if (is_vertex(c.fn)) {
         if (!inside) break;  // a vertex outside glBegin/glEnd draws nothing
         attribute(VboModel::kPosition, vertex_components(c.fn));
@@ -264,8 +262,7 @@ void EngineBackend<A>::vbo_before(const Call& c, const std::vector<ArrayDecl>& a
       } else if (is_normal(c.fn)) {
         attribute(VboModel::kNormal, 3);
       } else if (const int n = color_components(c.fn)) {
-        if (vbo_.attribute(VboModel::kColor, n, inside, &before->color_keeps_alpha)) flush_pending();
-        vbo_wrapped();
+        vbo_attribute(VboModel::kColor, n, inside, &before->color_keeps_alpha);
       } else if (c.fn == Fn::ArrayElement) {
         if (m.normal_array().enabled) attribute(VboModel::kNormal, 3);
         if (m.color_array().enabled) attribute(VboModel::kColor, m.color_array().size);
@@ -399,8 +396,7 @@ void EngineBackend<A>::unmodelled(const Call& c, const std::vector<ArrayDecl>& a
       // vbo_attrib_tmp.h: a glTexCoordN call stores N components of VBO_ATTRIB_TEX0.
       const int k = c.fn <= Fn::TexCoord4d ? 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1f)) % 4
                                            : 1 + (static_cast<int>(c.fn) - static_cast<int>(Fn::TexCoord1fv)) % 4;
-      if (vbo_.attribute(VboModel::kTexCoord, k, inside)) flush_pending();
-      vbo_wrapped();
+      vbo_attribute(VboModel::kTexCoord, k, inside);
       return;
     }
     // Client state: no flush (the engine models glEnableClientState the same way).

@@ -98,6 +98,13 @@ void note_worst_color(std::vector<VertexPair>& worst, const VertexPair& p) {
 
 }  // namespace
 
+// Whether two feedback vertices' window x and y agree within kWindowXY.
+template <class A, class B>
+bool window_xy_within(const A& a, const B& b) {
+  return std::fabs(double(a.window.x) - double(b.window.x)) <= kWindowXY.value &&
+         std::fabs(double(a.window.y) - double(b.window.y)) <= kWindowXY.value;
+}
+
 // The rotation (0, 1 or 2) that pairs a triangle's vertices with the reference's within tolerance
 // where the plain pairing does not, for triangles that hold a vertex made by clipping; 0 otherwise.
 template <class T>
@@ -111,9 +118,7 @@ int clip_rotation(Arithmetic mode, Driver driver, const raster::FeedbackItem<T>&
     for (int k = 0; k < 3; ++k) {
       const auto& a = e.v[k];
       const auto& b = r.v[(k + rot) % 3];
-      if (!(std::fabs(double(a.window.x) - double(b.window.x)) <= kWindowXY.value &&
-            std::fabs(double(a.window.y) - double(b.window.y)) <= kWindowXY.value &&
-            std::fabs(double(a.window.z) - double(b.window.z)) <= z_bound))
+      if (!window_xy_within(a, b) || !(std::fabs(double(a.window.z) - double(b.window.z)) <= z_bound))
         return false;
       for (int c = 0; c < 4; ++c)
         if (!color_within(mode, driver, double(a.color[c]), b.color[c])) return false;
@@ -149,9 +154,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
   const auto same_place = [](const auto& a, const auto& b) {
     if (a.token != b.token || a.count != b.count) return false;
     for (int k = 0; k < a.count; ++k)
-      if (!(std::fabs(double(a.v[k].window.x) - double(b.v[k].window.x)) <= kWindowXY.value &&
-            std::fabs(double(a.v[k].window.y) - double(b.v[k].window.y)) <= kWindowXY.value))
-        return false;
+      if (!window_xy_within(a.v[k], b.v[k])) return false;
     return true;
   };
   // A sliver one side only: the rounding that decides its winding culled it on the other side.

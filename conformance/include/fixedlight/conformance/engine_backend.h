@@ -84,7 +84,9 @@ class EngineBackend : public Backend {
   void drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path);
   raster::DrawPath sink_path_ = raster::DrawPath::Arrays;  // the array draw the machine is streaming
   void flush_pending();
-  void vbo_wrapped();  // draws the section of a primitive vbo split (VboModel::take_wrap)
+  // An attribute call as vbo meets it: the flush a growing vertex format makes, and the section
+  // of the open primitive it splits off (VboModel::take_wrap), drawn.
+  void vbo_attribute(VboModel::Attribute a, int components, bool inside, bool* keeps_stored_tail = nullptr);
   // The vbo model's part of a call: before it (flushes that precede the call's effect) and after
   // it (flushes that depend on whether it changed state or raised an error).
   struct StateBefore;
