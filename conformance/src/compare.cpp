@@ -583,6 +583,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     std::size_t best_i = 0, best_j = 0;
     VariationTrial best;
     bool have_best = false;
+    // The first pair whose variations leave exactly two-sided-back-material-x-only's pattern
+    // (random seed 2875: a projective modelview's two defects and a back specular tracking the
+    // colour), named with it where no pair explains everything.
+    std::optional<std::pair<std::size_t, std::size_t>> pair_with_signature;
     for (const bool among_helping : {true, false})
       for (std::size_t i = 0; i < helping.size(); ++i)
         for (std::size_t j = i + 1; j < helping.size(); ++j) {
@@ -595,7 +599,17 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
           const bool closer =
               t.structure_ok && (!have_best || nearer(t, best.vertices_outside, best.colour_difference));
           if (closer) best = t, best_i = i, best_j = j, have_best = true;
+          if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature) pair_with_signature = {i, j};
         }
+    if (pair_with_signature) {
+      if (const KnownDefect* x_only = defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial)) {
+        c.second_defect = helping[pair_with_signature->second].first;
+        c.third_defect = x_only;
+        c.third_by_signature = true;
+        c.spec_conditions |= lighting::kTwoSidedPerVertexBackMaterial;
+        return helping[pair_with_signature->first].first;
+      }
+    }
     // Three defects at once (random seed 461: a projective modelview's two with a pending
     // glMaterial): the closest pair with each other variation, greedily, not every triple.
     if (have_best)
@@ -712,6 +726,13 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.reason = fmt::format("{} and {}: {}; recognised by behaviour and signature: the engine with variation {} matches "
                              "the reference except where {} (the second defect's signature; it has no variation)",
                              d->id, c.second_defect->id, problems.front(), d->variation_for(driver)->name,
+                             lighting::describe_spec_conditions(lighting::kTwoSidedPerVertexBackMaterial));
+    else if (c.third_defect && c.third_by_signature)
+      c.reason = fmt::format("{}, {} and {}: {}; recognised by behaviour and signature: the engine with variations {} and {} "
+                             "together matches the reference except where {} (the third defect's signature; it has no "
+                             "variation)",
+                             d->id, c.second_defect->id, c.third_defect->id, problems.front(),
+                             d->variation_for(driver)->name, c.second_defect->variation_for(driver)->name,
                              lighting::describe_spec_conditions(lighting::kTwoSidedPerVertexBackMaterial));
     else if (c.third_defect)
       c.reason = fmt::format("{}, {} and {}: {}; recognised by their behaviour: the engine with variations {}, {} and {} "

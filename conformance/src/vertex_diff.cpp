@@ -167,20 +167,116 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       ++diff.vertices;
     }
   };
-  std::size_t i = 0, j = 0;
-  for (; i < engine.size() && j < reference.size(); ++i, ++j) {
-    if (!same_place(engine[i], reference[j])) {
-      if (engine_sliver(i) && i + 1 < engine.size() && same_place(engine[i + 1], reference[j])) {
-        unpaired(engine[i]);
-        --j;  // the reference token waits for the engine's next
-        continue;
-      }
-      if (reference_sliver(j) && j + 1 < reference.size() && same_place(engine[i], reference[j + 1])) {
-        unpaired(reference[j]);
-        --i;
-        continue;
+  // The engine's tokens of one sliver from engine[k]: its polygon, or the lines or points of one
+  // sliver drawn in a polygon mode (FeedbackItem::sliver); 0 where engine[k] is no sliver.
+  const auto engine_group = [&](std::size_t k) -> std::size_t {
+    if (engine_sliver(k)) return 1;
+    const uint32_t id = engine[k].sliver;
+    std::size_t n = 0;
+    while (id && k + n < engine.size() && engine[k + n].sliver == id) ++n;
+    return n;
+  };
+  // Whether every vertex of reference[b, b + m) is a line or point vertex at one of the engine
+  // sliver's corners (the vertices of engine[a, a + n)).
+  const auto on_corners = [&](std::size_t a, std::size_t n, std::size_t b, std::size_t m) {
+    for (std::size_t r = b; r < b + m; ++r) {
+      const auto& t = reference[r];
+      if (t.token != raster::FeedbackToken::Point && t.token != raster::FeedbackToken::Line &&
+          t.token != raster::FeedbackToken::LineReset)
+        return false;
+      for (int q = 0; q < t.count; ++q) {
+        bool found = false;
+        for (std::size_t e = a; e < a + n && !found; ++e)
+          for (int c = 0; c < engine[e].count && !found; ++c) found = window_xy_within(engine[e].v[c], t.v[q]);
+        if (!found) return false;
       }
     }
+    return true;
+  };
+  // Whether reference[b, b + 3) are the three lines or three points of one triangle (the
+  // unfilled stage's order: lines v2-v0, v0-v1, v1-v2; points v0, v1, v2) whose winding is below
+  // float resolution: a sliver the reference drew in a polygon mode where the engine culled it.
+  const auto reference_unfilled_sliver = [&](std::size_t b) {
+    if (b + 3 > reference.size()) return false;
+    const auto& t0 = reference[b];
+    const auto& t1 = reference[b + 1];
+    const auto& t2 = reference[b + 2];
+    const auto is_line = [](const auto& t) {
+      return t.token == raster::FeedbackToken::Line || t.token == raster::FeedbackToken::LineReset;
+    };
+    Vec3<double> c[3];
+    if (is_line(t0) && is_line(t1) && is_line(t2)) {
+      if (!window_xy_within(t0.v[1], t1.v[0]) || !window_xy_within(t1.v[1], t2.v[0]) ||
+          !window_xy_within(t2.v[1], t0.v[0]))
+        return false;
+      c[0] = cast3<double>(t1.v[0].window), c[1] = cast3<double>(t2.v[0].window), c[2] = cast3<double>(t0.v[0].window);
+    } else if (t0.token == raster::FeedbackToken::Point && t1.token == raster::FeedbackToken::Point &&
+               t2.token == raster::FeedbackToken::Point) {
+      c[0] = cast3<double>(t0.v[0].window), c[1] = cast3<double>(t1.v[0].window), c[2] = cast3<double>(t2.v[0].window);
+    } else {
+      return false;
+    }
+    return raster::winding_below_float_resolution(c[0].x, c[0].y, c[1].x, c[1].y, c[2].x, c[2].y);
+  };
+  // Whether the streams are in step from engine[a] and reference[b]: their next three tokens (a
+  // sliver's first line, from a pole, is at the same place as its neighbours') in the same place,
+  // up to the next sliver on either side (which resynchronises on its own), or both at their ends.
+  const auto aligned = [&](std::size_t a, std::size_t b, bool strict) {
+    for (std::size_t k = 0; k < 3; ++k) {
+      const bool e_end = a + k == engine.size(), r_end = b + k == reference.size();
+      if (e_end || r_end) return e_end && r_end;
+      if (k > 0 && !strict) {
+        const auto& e = engine[a + k];
+        const bool engine_next = engine_sliver(a + k) || (e.sliver && engine[a + k - 1].sliver != e.sliver);
+        if (engine_next || reference_sliver(b + k) || reference_unfilled_sliver(b + k)) return true;
+      }
+      if (!same_place(engine[a + k], reference[b + k])) return false;
+    }
+    return true;
+  };
+  // Where the streams part at a sliver (a triangle whose winding is below float resolution), the
+  // two roundings chose differently: culled on one side only, or drawn in the other face's
+  // polygon mode (a polygon against the lines or points of the same corners, lines against
+  // points: random seeds 2388, 2698, a cone's apex under glPolygonMode(GL_BACK, GL_POINT)). The
+  // sliver's tokens on each side, as many as make the streams meet again right after them, are
+  // unpaired (Outside::facing_rounding) and both go on in step. Returns whether it resynchronised.
+  const auto resync_at_sliver = [&](std::size_t& a, std::size_t& b) {
+    const std::size_t group = engine_group(a);
+    // (engine tokens, reference tokens) the sliver took there: culled on one side, drawn
+    // otherwise on the other, or two neighbouring slivers each kept on one side only.
+    std::vector<std::pair<std::size_t, std::size_t>> options;
+    const std::size_t r_group = reference_sliver(b) ? 1 : reference_unfilled_sliver(b) ? 3 : 0;
+    if (group) options.emplace_back(group, 0);
+    for (std::size_t m = 1; group && m <= 3 && b + m <= reference.size() && on_corners(a, group, b, m); ++m)
+      options.emplace_back(group, m);
+    if (r_group) options.emplace_back(0, r_group);
+    if (group && r_group) options.emplace_back(group, r_group);
+    // The fewest tokens unpaired that put the streams in step for three tokens, else up to the
+    // next sliver.
+    std::stable_sort(options.begin(), options.end(),
+                     [](const auto& x, const auto& y) { return x.first + x.second < y.first + y.second; });
+    for (const bool strict : {true, false})
+      for (const auto& [n, m] : options) {
+        if (!aligned(a + n, b + m, strict)) continue;
+        for (std::size_t e = a; e < a + n; ++e) unpaired(engine[e]);
+        for (std::size_t r = b; r < b + m; ++r) unpaired(reference[r]);
+        a += n, b += m;
+        return true;
+      }
+    return false;
+  };
+  std::size_t i = 0, j = 0;
+  // Whether the engine's sliver from engine[a] is wholly in the same place as reference[b, ...).
+  const auto group_in_place = [&](std::size_t a, std::size_t b) {
+    const std::size_t n = engine_group(a);
+    for (std::size_t k = 0; k < n; ++k)
+      if (b + k >= reference.size() || !same_place(engine[a + k], reference[b + k])) return false;
+    return true;
+  };
+  while (i < engine.size() && j < reference.size()) {
+    const bool group_start = engine[i].sliver && (i == 0 || engine[i - 1].sliver != engine[i].sliver);
+    const bool parted = !same_place(engine[i], reference[j]) || (group_start && !group_in_place(i, j));
+    if (parted && resync_at_sliver(i, j)) continue;
     const auto& e = engine[i];
     const auto& r = reference[j];
     if (e.token != r.token || (e.token == raster::FeedbackToken::PassThrough && e.pass_through != r.pass_through)) {
@@ -274,9 +370,11 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
         }
       }
     }
+    ++i, ++j;
   }
   // Slivers left over at the end are unpaired too.
-  for (; i < engine.size() && engine_sliver(i); ++i) unpaired(engine[i]);
+  for (std::size_t n; i < engine.size() && (n = engine_group(i)) != 0;)
+    for (const std::size_t end = i + n; i < end; ++i) unpaired(engine[i]);
   for (; j < reference.size() && reference_sliver(j); ++j) unpaired(reference[j]);
   if ((i < engine.size() || j < reference.size()) && diff.structure_ok) {
     std::ostringstream os;

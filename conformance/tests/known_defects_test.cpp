@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <set>
+#include <tuple>
 
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/known_defects.h"
@@ -373,5 +374,45 @@ TEST_CASE("random seeds 1001-2000: slivers, vbo's split and flushes, a variation
     REQUIRE(c.second_defect != nullptr);
     CHECK(c.second_defect->id == "two-sided-back-material-x-only");
     CHECK(c.second_by_signature);
+  }
+}
+
+TEST_CASE("random seeds 2001-3000: slivers in polygon modes, clipped vertices after an empty draw, two variations "
+          "leaving the signature",
+          "[conformance][defects]") {
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    for (const char* scene : {"teapot_pole_slivers_line_mode.scn", "cone_apex_slivers_point_mode.scn",
+                              "cone_apex_slivers_point_mode_two_sided.scn"}) {
+      const fc::SceneComparison c = compare_corpus(scene, driver);
+      INFO(scene << ": " << c.reason);
+      CHECK(c.verdict == fc::Verdict::Pass);
+    }
+    {
+      // Every compared vertex made by clipping, its draw found by the replay's marker.
+      const fc::SceneComparison c = compare_corpus("two_sided_back_diffuse_clipped_after_empty_draw.scn", driver);
+      INFO(c.reason);
+      if (driver == fc::Driver::Llvmpipe) {
+        CHECK(c.verdict == fc::Verdict::KnownDefect);
+        REQUIRE(c.defect != nullptr);
+        CHECK(c.defect->id == "two-sided-back-material-x-only");
+        CHECK(c.defect_by_signature);
+      } else {
+        CHECK(c.verdict == fc::Verdict::Pass);  // softpipe's back colours here match the equation's
+      }
+    }
+    for (const auto& [scene, first, second] :
+         {std::tuple{"two_sided_back_specular_projective.scn", "vertex-w-not-divided", "normal-matrix-4x4-inverse"},
+          std::tuple{"two_sided_back_ambient_pending_material.scn", "shininess-zero-lit-exponent",
+                     "color-material-enable-keeps-pending-material"}}) {
+      const fc::SceneComparison c = compare_corpus(scene, driver);
+      INFO(scene << ": " << c.reason);
+      CHECK(c.verdict == fc::Verdict::KnownDefect);
+      REQUIRE(c.defect != nullptr);
+      REQUIRE(c.second_defect != nullptr);
+      REQUIRE(c.third_defect != nullptr);
+      CHECK(c.third_by_signature);
+      CHECK(std::set<std::string>{c.defect->id, c.second_defect->id} == std::set<std::string>{first, second});
+      CHECK(c.third_defect->id == "two-sided-back-material-x-only");
+    }
   }
 }

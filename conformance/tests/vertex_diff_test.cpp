@@ -94,3 +94,73 @@ TEST_CASE("vertex diff: a clipped triangle may start at another vertex, an uncli
   CHECK(clipped.pass());
   CHECK(clipped.clip_rotations == 1);
 }
+
+namespace {
+
+// The three points (GL_POINT) or lines (GL_LINE, the unfilled stage's order v2-v0, v0-v1, v1-v2)
+// of a triangle drawn in a polygon mode, tagged as one sliver on the engine's side.
+template <class T>
+std::vector<FeedbackItem<T>> unfilled(const FeedbackItem<T>& t, FeedbackToken token, uint32_t sliver_id) {
+  std::vector<FeedbackItem<T>> out;
+  const int order[3][2] = {{2, 0}, {0, 1}, {1, 2}};
+  for (int k = 0; k < 3; ++k) {
+    FeedbackItem<T> p;
+    p.token = token;
+    p.sliver = sliver_id;
+    if (token == FeedbackToken::Point) {
+      p.count = 1;
+      p.v[0] = t.v[k];
+    } else {
+      p.count = 2;
+      p.v[0] = t.v[order[k][0]];
+      p.v[1] = t.v[order[k][1]];
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+template <class T>
+std::vector<FeedbackItem<T>> stream_with(const std::vector<FeedbackItem<T>>& middle) {
+  std::vector<FeedbackItem<T>> s{triangle<T>(1, 1, 10, 1, 1, 10)};
+  s.insert(s.end(), middle.begin(), middle.end());
+  s.push_back(triangle<T>(20, 20, 30, 20, 20, 30));
+  s.push_back(triangle<T>(50, 20, 60, 20, 50, 30));
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("vertex diff: a sliver drawn in a polygon mode pairs as one group whatever mode each side chose",
+          "[conformance][diff]") {
+  const auto poly = sliver<float>();
+  const auto points = unfilled(poly, FeedbackToken::Point, 1);
+  const auto lines = unfilled(poly, FeedbackToken::Line, 1);
+  // The engine's points against the reference's filled polygon, and the other way round (random
+  // seed 2698: a cone's apex under glPolygonMode(GL_BACK, GL_POINT)).
+  for (const auto& [engine, reference] :
+       {std::pair{stream_with(points), stream_with<float>({poly})}, std::pair{stream_with<float>({poly}), stream_with(points)},
+        std::pair{stream_with(lines), stream_with(points)}, std::pair{stream_with(lines), stream_with<float>({})},
+        std::pair{stream_with<float>({}), stream_with(lines)}}) {
+    const fc::VertexDiff d = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, engine, reference);
+    INFO(d.structure_message);
+    CHECK(d.structure_ok);
+    CHECK(d.out_of_tolerance > 0);
+    CHECK(all_in_slivers(d));
+    CHECK(d.vertices >= 9);  // the three real triangles are compared
+  }
+  // Two neighbouring pole slivers kept one each side (random seed 2388: the teapot's pole in
+  // GL_LINE mode): both groups unpaired, the streams in step after them.
+  const auto other = triangle<float>(40.0, 30.0, 35.0, 34.0, 40.000001, 30.0);
+  auto engine = stream_with(lines);
+  auto reference = stream_with(unfilled(other, FeedbackToken::Line, 0));
+  const fc::VertexDiff swapped = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, engine, reference);
+  CHECK(swapped.structure_ok);
+  CHECK(all_in_slivers(swapped));
+  // Points of a triangle with a real area are no sliver: the streams part.
+  const auto real = triangle<float>(5, 5, 15, 5, 5, 15);
+  const fc::VertexDiff parted = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe,
+                                                  stream_with(unfilled(real, FeedbackToken::Point, 0)),
+                                                  stream_with<float>({real}));
+  CHECK_FALSE(parted.structure_ok);
+}

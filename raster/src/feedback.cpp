@@ -92,20 +92,24 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   // The flat-shading stage only exists in the pipeline with a polygon mode (validate_pipeline).
   const bool flatshade_stage = unfilled && flat;
 
-  auto point = [&](const PostVertex<T>& v) {
+  uint32_t sliver = 0;  // the unfilled triangle being emitted is this sliver (0: none)
+  auto point = [&](const PostVertex<T>& v, const Vec4<T>* other = nullptr) {
     FeedbackItem<T> item;
     item.token = FeedbackToken::Point;
     item.draw_index = d.draw_index;
-    emit_vertex(item, v);
+    item.sliver = sliver;
+    emit_vertex(item, v, other);
     items_.push_back(item);
   };
-  auto line = [&](const PostVertex<T>& a, const PostVertex<T>& b) {
+  auto line = [&](const PostVertex<T>& a, const PostVertex<T>& b, const Vec4<T>* other_a = nullptr,
+                  const Vec4<T>* other_b = nullptr) {
     FeedbackItem<T> item;
     item.token = reset_pending_ ? FeedbackToken::LineReset : FeedbackToken::Line;
     reset_pending_ = false;
     item.draw_index = d.draw_index;
-    emit_vertex(item, a);
-    emit_vertex(item, b);
+    item.sliver = sliver;
+    emit_vertex(item, a, other_a);
+    emit_vertex(item, b, other_b);
     items_.push_back(item);
   };
 
@@ -165,6 +169,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
           v[k].color[0] = v[2].color[0];
           v[k].secondary[0] = v[2].secondary[0];
           v[k].color_stale = v[2].color_stale;
+          other[k] = other[2];
         }
       }
       if (!unfilled) {
@@ -186,16 +191,27 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         item.winding_ambiguous = wind.ambiguous;
         for (const auto& x : v) emit_vertex(item, x);
         items_.push_back(item);
-      } else if (mode == GL_LINE) {
-        if (t.flags & kResetStipple) reset_pending_ = true;
-        if ((t.flags & kEdge2) && v[2].edgeflag) line(v[2], v[0]);
-        if ((t.flags & kEdge0) && v[0].edgeflag) line(v[0], v[1]);
-        if ((t.flags & kEdge1) && v[1].edgeflag) line(v[1], v[2]);
-      } else {
-        if ((t.flags & kEdge0) && v[0].edgeflag) point(v[0]);
-        if ((t.flags & kEdge1) && v[1].edgeflag) point(v[1]);
-        if ((t.flags & kEdge2) && v[2].edgeflag) point(v[2]);
+        continue;
       }
+      const bool below = wind.ambiguous || winding_below_float_resolution(double(v[0].window.x), double(v[0].window.y),
+                                                                          double(v[1].window.x), double(v[1].window.y),
+                                                                          double(v[2].window.x), double(v[2].window.y));
+      sliver = below ? ++slivers_ : 0;
+      // The lines and points of an ambiguous winding, like its polygon, take either face's colour
+      // (random seed 2698: the twoside stage and the unfilled stage read a zero float determinant
+      // as different faces, front colours on the back face's points).
+      const auto o = [&](int k) { return alt ? &other[k] : nullptr; };
+      if (mode == GL_LINE) {
+        if (t.flags & kResetStipple) reset_pending_ = true;
+        if ((t.flags & kEdge2) && v[2].edgeflag) line(v[2], v[0], o(2), o(0));
+        if ((t.flags & kEdge0) && v[0].edgeflag) line(v[0], v[1], o(0), o(1));
+        if ((t.flags & kEdge1) && v[1].edgeflag) line(v[1], v[2], o(1), o(2));
+      } else {
+        if ((t.flags & kEdge0) && v[0].edgeflag) point(v[0], o(0));
+        if ((t.flags & kEdge1) && v[1].edgeflag) point(v[1], o(1));
+        if ((t.flags & kEdge2) && v[2].edgeflag) point(v[2], o(2));
+      }
+      sliver = 0;
     }
   }
 }

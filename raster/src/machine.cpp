@@ -943,7 +943,8 @@ void Machine<A>::process(uint32_t mode, const std::vector<PendingVertex>& verts,
   ProcessedDraw<A> d;
   d.mode = mode;
   d.raster = raster_;
-  d.draw_index = next_draw_index_++;
+  d.draw_index = draw_label_ ? *draw_label_ : next_draw_index_;
+  ++next_draw_index_;
   const auto mv = modelview_for_lighting();
   lighting::BatchTraits traits;
   traits.per_vertex_material = per_vertex_material;

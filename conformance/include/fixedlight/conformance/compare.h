@@ -101,8 +101,10 @@ struct SceneComparison {
   // exactly the second's signature, a defect without a variation.
   const KnownDefect* second_defect = nullptr;
   bool second_by_signature = false;
-  // A third, where only three variations together explain it (the closest pair and one more).
+  // A third, where only three variations together explain it (the closest pair and one more),
+  // or (third_by_signature) a pair's variations leave exactly the third's signature.
   const KnownDefect* third_defect = nullptr;
+  bool third_by_signature = false;
   // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
   // bits), and whether every one of them has one.
   uint32_t spec_conditions = 0;

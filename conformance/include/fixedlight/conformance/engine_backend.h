@@ -63,6 +63,7 @@ class EngineBackend : public Backend {
   GLError take_error(bool inside_begin_end) override;
   void pass_through(uint32_t marker) override {
     if (options_.feedback_pass_vbo) vbo_flush();
+    machine_.label_draws(marker);
     feedback_.pass_through(float(marker));
   }
   void texcoord_array(const float*, bool) override {}  // texturing is not modelled

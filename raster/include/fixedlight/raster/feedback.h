@@ -41,6 +41,10 @@ struct FeedbackItem {
   // culling, face and polygon mode were decided as float window coordinates would decide them,
   // not as the reference's own rounding did.
   bool winding_ambiguous = false;
+  // Every mode: the tokens of one triangle drawn in a polygon mode (GL_LINE, GL_POINT) whose
+  // winding is below float resolution carry the same non-zero number, so that the diff can take
+  // them as one sliver where the reference's rounding chose the other face's mode.
+  uint32_t sliver = 0;
   FeedbackVertex<T> v[3];
 };
 
@@ -70,6 +74,7 @@ class FeedbackEmitter {
   int framebuffer_height_;
   bool fused_viewport_;
   bool reset_pending_ = false;
+  uint32_t slivers_ = 0;  // the last FeedbackItem::sliver number given
   std::vector<FeedbackItem<T>> items_;
 };
 

@@ -102,7 +102,9 @@ struct ProcessedDraw {
   std::vector<uint64_t> stream_index;             // running number of the vertex in the scene
   RasterState raster;
   lighting::LightingKey key;
-  uint32_t draw_index = 0;                        // running number of the draw in the scene
+  // The draw's number in the scene: the caller's label (label_draws) where it gives one, else
+  // a running number of the draws processed.
+  uint32_t draw_index = 0;
   // A streamed chunk's segments of the draw (draw_split.h), over this chunk's vertices; empty
   // for a whole draw, whose segments follow from mode, size and path.
   std::vector<Segment> segments;
@@ -150,6 +152,10 @@ class Machine {
   void set_deviations(uint32_t d) { deviations_ = d; }
   // Keep every draw's lighting inputs in ProcessedDraw::lighting_inputs (for term attribution).
   void set_keep_lighting_inputs(bool on) { keep_lighting_inputs_ = on; }
+  // The number every following draw carries as draw_index, until the next label: the replay's
+  // draw marker, which counts the draw calls that process nothing (a GL_QUADS of 3 vertices) and
+  // is shared by the parts of a split draw, so that a draw pairs with the reference's markers.
+  void label_draws(uint32_t label) { draw_label_ = label; }
   // Float mode: light with the fast kernel where it covers the state (bit-identical results).
   // Streaming: glDrawArrays/glDrawElements of more than `batches` of the draw module's segments
   // (draw_split.h), in any mode, are processed chunk by chunk, every chunk but the last handed to
@@ -346,6 +352,7 @@ class Machine {
   bool llvmpipe_nan_ = false;
   uint64_t next_stream_index_ = 0;
   uint32_t next_draw_index_ = 0;
+  std::optional<uint32_t> draw_label_;
 };
 
 // GL's primitive types: true for the ten glBegin modes.
