@@ -266,16 +266,22 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
     return false;
   };
   std::size_t i = 0, j = 0;
-  // Whether the engine's sliver from engine[a] is wholly in the same place as reference[b, ...).
-  const auto group_in_place = [&](std::size_t a, std::size_t b) {
-    const std::size_t n = engine_group(a);
+  // Whether engine[a, a + n) is wholly in the same place as reference[b, b + n).
+  const auto in_place = [&](std::size_t a, std::size_t b, std::size_t n) {
     for (std::size_t k = 0; k < n; ++k)
-      if (b + k >= reference.size() || !same_place(engine[a + k], reference[b + k])) return false;
+      if (a + k >= engine.size() || b + k >= reference.size() || !same_place(engine[a + k], reference[b + k]))
+        return false;
     return true;
   };
   while (i < engine.size() && j < reference.size()) {
+    // A sliver's points or lines share corners with its neighbours, so its first tokens can be in
+    // the same place as another triangle's (random seed 2582: a teapot pole sliver only the
+    // reference drew, its first two points where the next triangle's are): a sliver that begins
+    // on either side is checked whole.
     const bool group_start = engine[i].sliver && (i == 0 || engine[i - 1].sliver != engine[i].sliver);
-    const bool parted = !same_place(engine[i], reference[j]) || (group_start && !group_in_place(i, j));
+    const bool parted = !same_place(engine[i], reference[j]) ||
+                        (group_start && !in_place(i, j, engine_group(i))) ||
+                        (!engine[i].sliver && reference_unfilled_sliver(j) && !in_place(i, j, 3));
     if (parted && resync_at_sliver(i, j)) continue;
     const auto& e = engine[i];
     const auto& r = reference[j];

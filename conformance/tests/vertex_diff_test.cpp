@@ -157,6 +157,18 @@ TEST_CASE("vertex diff: a sliver drawn in a polygon mode pairs as one group what
   const fc::VertexDiff swapped = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, engine, reference);
   CHECK(swapped.structure_ok);
   CHECK(all_in_slivers(swapped));
+  // A sliver only the reference drew, whose first two points are where the next triangle's are
+  // (random seed 2582, a teapot's pole): checked whole, not paired point by point.
+  const auto next = triangle<float>(40.0, 30.0, 45.0, 33.0, 41.0, 35.0);
+  auto only_reference = unfilled(poly, FeedbackToken::Point, 0);
+  for (auto& t : only_reference) t.v[0].color = {0.5f, 0.5f, 0.5f, 1.0f};  // the other face's colour
+  const auto next_points = unfilled(next, FeedbackToken::Point, 0);
+  only_reference.insert(only_reference.end(), next_points.begin(), next_points.end());
+  const fc::VertexDiff shared = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe, stream_with(next_points),
+                                                  stream_with(only_reference));
+  CHECK(shared.structure_ok);
+  CHECK(shared.out_of_tolerance == 3);
+  CHECK(all_in_slivers(shared));
   // Points of a triangle with a real area are no sliver: the streams part.
   const auto real = triangle<float>(5, 5, 15, 5, 5, 15);
   const fc::VertexDiff parted = fc::diff_vertices(fl::Arithmetic::Float, fc::Driver::Llvmpipe,
