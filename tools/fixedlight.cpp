@@ -430,9 +430,32 @@ int run_bench(const BenchArgs& a) {
 struct StressArgs {
   fc::StressOptions options;  // the defaults are StressOptions' own
   std::string json, out;
+  std::vector<std::string> check;  // case files to check again instead of generating
 };
 
+// fixedlight stress --check FILE...: each written-out case against every invariant again.
+int run_stress_check(const StressArgs& a) {
+  bool ok = true;
+  for (const std::string& file : a.check) {
+    fc::StressReport r;
+    try {
+      fc::check_stress_file(file, r);
+    } catch (const fl::scenes::ParseError& e) {
+      std::cerr << "fixedlight stress: " << e.what() << "\n";
+      return kExitBadInput;
+    }
+    if (r.failures.empty()) {
+      std::cout << fmt::format("{}: every invariant holds ({} vertices)\n", file, r.vertices);
+    } else {
+      ok = false;
+      for (const auto& f : r.failures) std::cout << fmt::format("{}: [{}] {}\n", file, f.invariant, f.detail);
+    }
+  }
+  return ok ? kExitOk : kExitFail;
+}
+
 int run_stress(const StressArgs& a) {
+  if (!a.check.empty()) return run_stress_check(a);
   fc::StressOptions o = a.options;
   o.out_dir = a.out;
   const bool terminal = isatty(STDERR_FILENO) != 0;
@@ -620,6 +643,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 256));
   stress->add_option("--json", stress_args.json, "Write the figures and failures as JSON to this file");
   stress->add_option("--out", stress_args.out, "Write each failing case as a scene file into this folder");
+  stress->add_option("--check", stress_args.check,
+                     "Check these written-out cases against every invariant again instead of generating")
+      ->check(CLI::ExistingFile);
 
   RandomArgs random_args;
   CLI::App* random = app.add_subcommand(

@@ -324,7 +324,11 @@ bool same_bits(const lighting::LitColor<float>& a, const lighting::LitColor<floa
 // its light's k = attenuation x spot factor (1 + e / c for a spot factor c^e, whose base c is a
 // dot product of unit vectors, accurate to an absolute epsilon); each dot product with the
 // normal adds the product of the norms, not its value (a dot product that cancels is accurate
-// only absolutely); and (n.h)^s adds the slope s (n.h)^(s-1) of that absolute error.
+// only absolutely); and (n.h)^s adds the slope s (n.h)^(s-1) of that absolute error, which
+// for n.h is the normal's norm times the half vector's: h normalises VP + VP_e, whose rounding
+// (about an epsilon from VP's own normalisation) its length |VP + VP_e| divides, so that h is
+// accurate to (1 + 2 / |VP + VP_e|) epsilons, 2 where VP and VP_e agree (stress seed 1, cases
+// 301036 and 8037115: |VP + VP_e| near 0.02, 20 to 30 epsilons under a model without it).
 double term_scale(const lighting::VertexTerms& t, const lighting::LightingState& state, int face, int channel,
                   bool secondary, double normal_length) {
   double s = 0.0;
@@ -345,7 +349,7 @@ double term_scale(const lighting::VertexTerms& t, const lighting::LightingState&
       s += std::fabs(L.specular[channel]) * r;
       if (L.n_dot_vp > 0.0 && shininess > 0.0 && L.n_dot_h > 0.0)
         s += std::fabs(double(gl.specular[channel]) * double(m.specular[channel])) * k * shininess *
-             std::pow(L.n_dot_h, shininess - 1.0) * normal_length * 2.0;  // 2: h's own normalisation
+             std::pow(L.n_dot_h, shininess - 1.0) * normal_length * (1.0 + 2.0 / L.half_length);
     }
   }
   return s;
@@ -473,10 +477,27 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
                                                  lighting::vertex_terms(in_s.derived, in_s.materials, vin, 1)};
       for (int face = 0; face < 2; ++face) {
         const lighting::VertexTerms& t = terms_of[face];
-        for (int l = 0; l < t.lights; ++l)
-          for (double factor : {t.light[std::size_t(l)].specular_factor, t.light[std::size_t(l)].spot_factor,
-                                t.light[std::size_t(l)].attenuation})
+        // Likewise a factor, or a product the float program forms (k = attenuation x spot factor,
+        // then k times n.VP and times f (n.h)^s), below float's smallest normal number: the
+        // reference's arithmetic flushes it to zero (FTZ), so a term the exact equation keeps is
+        // lost whole (stress seed 1 1423515 and ten more: a spot factor of 1e-41 from an exponent
+        // of 128 at cutoff 90, times f (n.h)^128 of 1e35 under a non-unit normal).
+        // Only where the term lost could matter: at least an epsilon of the scale's floor.
+        const auto underflows = [](double x) { return x != 0.0 && std::fabs(x) < double(FLT_MIN); };
+        const auto matters = [](const Vec3d& part) {
+          return std::max({std::fabs(part.x), std::fabs(part.y), std::fabs(part.z)}) >= double(FLT_EPSILON) / 1024.0;
+        };
+        for (int l = 0; l < t.lights; ++l) {
+          const lighting::LightTerms& L = t.light[std::size_t(l)];
+          for (double factor : {L.specular_factor, L.spot_factor, L.attenuation})
             beyond_float = beyond_float || !(std::fabs(factor) < double(FLT_MAX) / 16.0);
+          const double k = L.attenuation * L.spot_factor;
+          const bool k_lost = underflows(L.spot_factor) || underflows(k);
+          beyond_float = beyond_float ||
+                         ((k_lost || underflows(k * L.n_dot_vp)) && matters(L.primary_part)) ||
+                         ((k_lost || underflows(L.specular_factor) || underflows(k * L.specular_factor)) &&
+                          matters(L.specular_part));
+        }
         for (int l = 0; l < t.lights; ++l)
           near_edge = near_edge || std::fabs(t.light[std::size_t(l)].n_dot_vp_signed) < 1e-5 ||
                       (t.light[std::size_t(l)].spot &&

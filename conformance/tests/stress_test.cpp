@@ -2,7 +2,14 @@
 // and every case ever written out by it (scenes/stress/) stays a passing regression test.
 #include <catch2/catch.hpp>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "fixedlight/conformance/stress.h"
 #include "fixedlight/conformance/tolerance.h"
@@ -52,4 +59,35 @@ TEST_CASE("stress: every case written out in scenes/stress/ holds every invarian
     CHECK(r.vertices > 0);
   }
   CHECK(files >= 3);
+}
+
+namespace {
+
+// Runs a command line, returning its exit code and its standard output.
+std::pair<int, std::string> run(const std::string& command) {
+  std::string out;
+  FILE* p = popen((command + " 2>/dev/null").c_str(), "r");
+  if (!p) return {-1, out};
+  char buf[4096];
+  for (std::size_t n; (n = fread(buf, 1, sizeof buf, p)) > 0;) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+}  // namespace
+
+TEST_CASE("stress --check: a written case is checked again from the command line", "[conformance][stress]") {
+  const std::string exe = FL_FIXEDLIGHT_EXE;
+  const std::string kept = std::string(FL_STRESS_DIR) + "/stress_1_1423515_bound.scn";
+  const auto [ok_code, ok_out] = run(exe + " stress --check " + kept);
+  CHECK(ok_code == 0);
+  CHECK(ok_out.find("every invariant holds") != std::string::npos);
+  // A case that does not parse is bad input: exit 2, named.
+  const std::filesystem::path bad = std::filesystem::temp_directory_path() / ("fl_stress_bad_" + std::to_string(getpid()) + ".scn");
+  std::ofstream(bad) << "glBegin(GL_TRIANGLES;\n";
+  const auto [bad_code, bad_out] = run(exe + " stress --check " + bad.string());
+  CHECK(bad_code == 2);
+  std::filesystem::remove(bad);
+  // A missing file is refused by the argument check, exit 2.
+  CHECK(run(exe + " stress --check /nonexistent/case.scn").first == 2);
 }
