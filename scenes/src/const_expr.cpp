@@ -574,8 +574,6 @@ std::optional<TypeName> TypeSpecifier::resolve() const {
 
 namespace {
 
-constexpr int kMaxNesting = 256;  // deeper nesting is surely not pasted code, and must not overflow the stack
-
 struct BinaryOperator {
   BinOp op;
   int precedence;
@@ -618,14 +616,12 @@ class ExpressionParser {
         lex_.fail(op_token, e.what());
       }
     }
-    --depth_;
+    lex_.leave();
     return lhs;
   }
 
  private:
-  void enter(const Token& at) {
-    if (++depth_ > kMaxNesting) lex_.fail(at, "expression nested too deeply");
-  }
+  void enter(const Token& at) { lex_.enter(at); }
 
   CValue unary() {
     const Token t = lex_.peek();
@@ -640,7 +636,7 @@ class ExpressionParser {
     lex_.next();
     enter(t);
     const CValue operand = unary();
-    --depth_;
+    lex_.leave();
     try {
       return apply(op, operand);
     } catch (const EvalError& e) {
@@ -657,7 +653,7 @@ class ExpressionParser {
     if (type.is_void) lex_.fail(type_token, "cannot cast a value to void");
     enter(open);
     const CValue operand = unary();
-    --depth_;
+    lex_.leave();
     try {
       return convert(operand, type.scalar);
     } catch (const EvalError& e) {
@@ -691,7 +687,6 @@ class ExpressionParser {
 
   Lexer& lex_;
   NameResolver& names_;
-  int depth_ = 0;
 };
 
 }  // namespace

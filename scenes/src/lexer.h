@@ -50,6 +50,15 @@ class Lexer {
   const std::shared_ptr<const std::string>& file() const { return file_; }
   [[noreturn]] void fail(const Token& at, const std::string& message) const;
 
+  // One nesting budget for everything parsed from this text: an expression's parentheses,
+  // operators and casts, and the subscripts and offsets inside it, which start parsers of their
+  // own, all count against it, so that no input can recurse deep enough to overflow the stack.
+  static constexpr int kMaxNesting = 256;  // deeper nesting is surely not pasted code
+  void enter(const Token& at) {
+    if (++nesting_ > kMaxNesting) fail(at, "expression nested too deeply (more than 256 levels)");
+  }
+  void leave() { --nesting_; }
+
  private:
   Token scan();
   Token make(Tok kind, std::size_t begin, std::size_t end, uint32_t column) const;
@@ -64,6 +73,7 @@ class Lexer {
   std::deque<Token> ahead_;
   uint32_t previous_line_ = 1, previous_end_column_ = 1;
   std::deque<std::string> messages_;  // owns the text of Invalid tokens (deque: stable addresses)
+  int nesting_ = 0;
 };
 
 }  // namespace fl::scenes::detail

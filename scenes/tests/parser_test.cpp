@@ -261,7 +261,28 @@ TEST_CASE("expression errors", "[scenes][parser][expressions][errors]") {
   CHECK(first_error_of_expr("*1") == "t.scn:1:14: error: expected an expression, got '*'");
   CHECK(first_error_of_expr("float") == "t.scn:1:14: error: expected an expression, got 'float'");
   CHECK(first_error_of_expr(std::string(300, '(') + "1" + std::string(300, ')')) ==
-        "t.scn:1:270: error: expression nested too deeply");
+        "t.scn:1:270: error: expression nested too deeply (more than 256 levels)");
+}
+
+TEST_CASE("one nesting budget covers subscripts and offsets, which parse expressions of their own",
+          "[scenes][parser][limits]") {
+  // 20,000 nested subscripts overflowed the stack: each subscript started a fresh expression
+  // parser with its own depth count.
+  std::string nested;
+  for (int i = 0; i < 20000; ++i) nested += "a[";
+  nested += "0";
+  for (int i = 0; i < 20000; ++i) nested += "]";
+  const std::string scene = "GLint a[] = {0, 0};\nglPointSize(" + nested + ");\n";
+  CHECK_THROWS_WITH(fl::scenes::parse_scene(scene, "t.scn"), Catch::Contains("nested too deeply"));
+  // Parentheses and subscripts together count once each, so a mix cannot double the budget.
+  std::string mixed;
+  for (int i = 0; i < 200; ++i) mixed += "a[(";
+  mixed += "0";
+  for (int i = 0; i < 200; ++i) mixed += ")]";
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("GLint a[] = {0, 0};\nglPointSize(" + mixed + ");\n", "t.scn"),
+                    Catch::Contains("nested too deeply"));
+  // Ordinary nesting stays accepted.
+  CHECK_NOTHROW(fl::scenes::parse_scene("GLint a[] = {0, 1};\nglPointSize(a[a[a[0]]] + ((1)));\n", "t.scn"));
 }
 
 // ---------------------------------------------------------------- conversions to parameters
