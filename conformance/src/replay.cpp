@@ -89,10 +89,13 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
 
   end_frames_at(0);
   const auto start = std::chrono::steady_clock::now();
+  const auto over_time = [&] {
+    return options.time_limit_seconds > 0.0 &&
+           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options.time_limit_seconds;
+  };
   for (std::size_t i = 0; i < scene.calls.size(); ++i) {
     const Call& c = scene.calls[i];
-    if (options.time_limit_seconds > 0.0 &&
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() > options.time_limit_seconds)
+    if (over_time())
       throw TimeLimitExceeded(fmt::format("{}: stopped before this call: the scene ran past its time limit of {} s",
                                           c.where.str(), options.time_limit_seconds));
     if (is_shape(c.fn)) {
@@ -147,6 +150,10 @@ ReplayLog replay(const scenes::Scene& scene, Backend& backend, const ReplayOptio
     if (options.errors) log.errors.push_back(backend.take_error(inside_begin));
     end_frames_at(i + 1);
   }
+  // The last call counts too: nothing is written from a run that went past its limit.
+  if (over_time() && !scene.calls.empty())
+    throw TimeLimitExceeded(fmt::format("{}: the scene ran past its time limit of {} s in this call, its last",
+                                        scene.calls.back().where.str(), options.time_limit_seconds));
   return log;
 }
 

@@ -29,6 +29,21 @@ TEST_CASE("a replay past its time limit stops with the file, line and column of 
   CHECK(fc::run_engine<Arithmetic::Float>(scene, o).frames.size() == 1);
 }
 
+TEST_CASE("a last call that takes the replay past its time limit stops it too", "[conformance][limits]") {
+  // One sphere of 600 x 600 slices as the only draw: no call follows it to be stopped before.
+  const auto scene = fl::scenes::parse_scene(
+      "glutInitWindowSize(64, 64);\nglEnable(GL_LIGHTING);\nglEnable(GL_LIGHT0);\nglutSolidSphere(1, 600, 600);\n",
+      "last.scn");
+  fc::EngineOptions o;
+  o.time_limit_seconds = 0.05;  // the calls before the sphere take microseconds
+  try {
+    fc::run_engine<Arithmetic::Float>(scene, o);
+    FAIL("the replay did not stop");
+  } catch (const fc::TimeLimitExceeded& e) {
+    CHECK_THAT(e.what(), Catch::StartsWith("last.scn:4:1:") && Catch::Contains("its last"));
+  }
+}
+
 TEST_CASE("a draw held whole that would not fit in memory is GL_OUT_OF_MEMORY, before allocating", "[conformance][limits]") {
   using Machine = fl::raster::Machine<Arithmetic::Float>;
   CHECK(Machine::held_draw_fits(1000));

@@ -33,6 +33,8 @@ std::string closest_name(std::string_view wrong, Each&& each);
 // Suggestion among GL_/GLU_/GLUT_ macro names with a numeric value.
 std::string closest_macro(std::string_view wrong);
 
+constexpr std::size_t kMaxSuggestedName = 96;
+
 // ---- implementation of the template ----
 std::size_t suggestion_limit(std::string_view wrong);
 // Among equally distant candidates: one that starts with `wrong`, then core names before
@@ -43,9 +45,15 @@ template <class Each>
 std::string closest_name(std::string_view wrong, Each&& each) {
   std::string best;
   std::size_t best_distance = 0;
+  // No GL, GLU or GLUT name is longer than kMaxSuggestedName: a longer word gets no suggestion,
+  // and a candidate whose length differs by more than the limit is not measured (the distance
+  // is at least the difference), so a misspelt name costs time in its length only up to there.
+  if (wrong.size() > kMaxSuggestedName) return best;
   const std::size_t limit = suggestion_limit(wrong);
   each([&](std::string_view candidate) {
     if (candidate == wrong) return;
+    const std::size_t gap = candidate.size() > wrong.size() ? candidate.size() - wrong.size() : wrong.size() - candidate.size();
+    if (gap > limit) return;
     const std::size_t d = edit_distance(wrong, candidate);
     if (d > limit) return;
     if (best.empty() || d < best_distance ||

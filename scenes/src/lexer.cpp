@@ -109,8 +109,16 @@ Token Lexer::scan() {
   const std::size_t begin = pos_;
   const char c = text_[pos_];
 
+  // A name or number longer than kMaxWordChars is refused whole: no pasted program has one, and
+  // every message that quotes a word, and every search for a near name, stays small.
+  const auto too_long = [&](const char* what) {
+    return invalid(std::string(what) + " of " + std::to_string(pos_ - begin) + " characters (at most " +
+                       std::to_string(kMaxWordChars) + ")",
+                   line_, column);
+  };
   if (is_ident_start(c)) {
     while (pos_ < text_.size() && is_ident_char(text_[pos_])) ++pos_;
+    if (pos_ - begin > kMaxWordChars) return too_long("a name");
     return make(Tok::Identifier, begin, pos_, column);
   }
   if (is_digit(c) || (c == '.' && pos_ + 1 < text_.size() && is_digit(text_[pos_ + 1]))) {
@@ -127,6 +135,7 @@ Token Lexer::scan() {
         break;
       }
     }
+    if (pos_ - begin > kMaxWordChars) return too_long("a number");
     return make(Tok::Number, begin, pos_, column);
   }
 

@@ -36,6 +36,8 @@ std::string describe(const Token& t);
 
 class Lexer {
  public:
+  static constexpr std::size_t kMaxWordChars = 1024;  // the longest name or number a scene may have
+
   Lexer(std::string_view text, std::shared_ptr<const std::string> file);
 
   // The token `ahead` positions on. peek(0) throws the lexical error of an Invalid token; tokens

@@ -281,6 +281,16 @@ TEST_CASE("one nesting budget covers subscripts and offsets, which parse express
   for (int i = 0; i < 200; ++i) mixed += ")]";
   CHECK_THROWS_WITH(fl::scenes::parse_scene("GLint a[] = {0, 0};\nglPointSize(" + mixed + ");\n", "t.scn"),
                     Catch::Contains("nested too deeply"));
+  // A name or number past 1024 characters is refused as a word, before any search for a near
+  // name (which cost 1.6 ms a character: 200,000 characters ran for minutes).
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glEnable(GL_LIGTH" + std::string(200000, 'X') + ");\n", "t.scn"),
+                    "t.scn:1:10: error: a name of 200008 characters (at most 1024)");
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glPointSize(1" + std::string(2000, '0') + ");\n", "t.scn"),
+                    Catch::Contains("a number of 2001 characters"));
+  // Up to there a long misspelling gets its message, with no suggestion beyond any GL name's length.
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glEnable(GL_LIGTH" + std::string(1000, 'X') + ");\n", "t.scn"),
+                    Catch::Contains("unknown name GL_LIGTH") && !Catch::Contains("did you mean"));
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glEnable(GL_LIGTH0);\n", "t.scn"), Catch::Contains("did you mean GL_LIGHT0?"));
   // Ordinary nesting stays accepted.
   CHECK_NOTHROW(fl::scenes::parse_scene("GLint a[] = {0, 1};\nglPointSize(a[a[a[0]]] + ((1)));\n", "t.scn"));
 }
