@@ -10,6 +10,7 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <new>
 #include <iostream>
 #include <map>
 #include <optional>
@@ -39,6 +40,14 @@ constexpr int kExitOk = 0;
 constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
 
+// An exception as the user reads it: out of memory said in words, never as "std::bad_alloc".
+std::string error_text(const std::exception& e) {
+  if (dynamic_cast<const std::bad_alloc*>(&e))
+    return "out of memory: the input needs more memory than this machine can give (the limits are in the README, "
+           "under \"Limits and exit codes\")";
+  return e.what();
+}
+
 fc::Driver parse_driver(const std::string& s) {
   return s == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
 }
@@ -52,7 +61,7 @@ bool write_image(const std::filesystem::path& out, const Image& frame) {
     else
       fc::write_exr(out, fc::to_float_image(frame));
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight render: " << e.what() << "\n";
+    std::cerr << "fixedlight render: " << error_text(e) << "\n";
     return false;
   }
   return true;
@@ -70,7 +79,7 @@ std::optional<std::filesystem::path> prepared_scene(fc::PreparedInputs& inputs, 
   try {
     return inputs.scene_for(source);
   } catch (const fc::InputError& e) {
-    std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+    std::cerr << "fixedlight " << command << ": " << error_text(e) << "\n";
     return std::nullopt;
   }
 }
@@ -84,7 +93,7 @@ std::optional<fc::InputOptions> input_options(const InputArgs& a, double time_li
     try {
       io.frames = fc::parse_frame_range(a.frames);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+      std::cerr << "fixedlight " << command << ": " << error_text(e) << "\n";
       return std::nullopt;
     }
   }
@@ -103,7 +112,7 @@ int run_render(const std::string& source, const std::string& out, const std::str
   try {
     scene = fl::scenes::load_scene(scene_path);
   } catch (const fl::scenes::ParseError& e) {
-    std::cerr << e.what() << "\n";
+    std::cerr << error_text(e) << "\n";
     return kExitBadInput;
   }
   const std::filesystem::path out_path(out);
@@ -130,7 +139,7 @@ int run_render(const std::string& source, const std::string& out, const std::str
     try {
       run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
     } catch (const std::exception& e) {  // the time limit, a framebuffer too large for memory
-      std::cerr << "fixedlight render: " << e.what() << "\n";
+      std::cerr << "fixedlight render: " << error_text(e) << "\n";
       return kExitFail;
     }
     if (k >= static_cast<int>(run.frames.size())) {
@@ -200,7 +209,7 @@ int run_compare(const std::string& source, const std::string& driver, const std:
   try {
     c = fc::compare_scene(scene_path, o);
   } catch (const std::exception& e) {  // the engine's time limit, a framebuffer too large for memory
-    std::cerr << "fixedlight compare: " << e.what() << "\n";
+    std::cerr << "fixedlight compare: " << error_text(e) << "\n";
     return kExitFail;
   }
   print_comparison(std::cout, c);
@@ -208,7 +217,7 @@ int run_compare(const std::string& source, const std::string& driver, const std:
     try {
       fc::write_file_atomically(json_path, fc::comparison_json(c).dump(2) + "\n");
     } catch (const std::exception& e) {
-      std::cerr << "fixedlight compare: " << e.what() << "\n";
+      std::cerr << "fixedlight compare: " << error_text(e) << "\n";
       return kExitFail;
     }
   }
@@ -217,7 +226,7 @@ int run_compare(const std::string& source, const std::string& driver, const std:
       const auto files = fc::write_comparison_report(report_dir, c);
       std::cout << fmt::format("report: {} ({} files)\n", report_dir, files.size());
     } catch (const std::exception& e) {
-      std::cerr << "fixedlight compare: " << e.what() << "\n";
+      std::cerr << "fixedlight compare: " << error_text(e) << "\n";
       return kExitFail;
     }
   }
@@ -241,7 +250,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   try {
     scenes = fc::collect_scenes(paths.empty() ? std::vector<std::string>{"scenes/corpus"} : paths);
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight conform: " << e.what() << "\n";
+    std::cerr << "fixedlight conform: " << error_text(e) << "\n";
     return kExitBadInput;
   }
   if (!out.shard.empty()) {
@@ -290,7 +299,7 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
     if (!out.json.empty()) fc::write_file_atomically(out.json, fc::summary_json(s).dump(2) + "\n");
     if (!out.junit.empty()) fc::write_file_atomically(out.junit, fc::junit_xml(s));
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight conform: " << e.what() << "\n";
+    std::cerr << "fixedlight conform: " << error_text(e) << "\n";
     return kExitFail;
   }
   return s.ok() ? kExitOk : kExitFail;
@@ -305,7 +314,7 @@ int write_scene_text(const std::string& out, const std::string& text, const char
   try {
     fc::write_file_atomically(out, text);
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight " << command << ": " << e.what() << "\n";
+    std::cerr << "fixedlight " << command << ": " << error_text(e) << "\n";
     return kExitFail;
   }
   return kExitOk;
@@ -328,7 +337,7 @@ int run_record(const RecordArgs& a) {
       ro.first_frame = r.first;
       ro.frames = r.count();
     } catch (const std::invalid_argument& e) {
-      std::cerr << "fixedlight record: " << e.what() << "\n";
+      std::cerr << "fixedlight record: " << error_text(e) << "\n";
       return kExitBadInput;
     }
   }
@@ -359,7 +368,7 @@ int run_import(const ImportArgs& a) {
       io.first_frame = r.first;
       io.last_frame = r.last.value_or(-1);
     } catch (const std::invalid_argument& e) {
-      std::cerr << "fixedlight import: " << e.what() << "\n";
+      std::cerr << "fixedlight import: " << error_text(e) << "\n";
       return kExitBadInput;
     }
   }
@@ -401,7 +410,7 @@ int run_bench(const BenchArgs& a) {
       scenes = fc::collect_scenes(a.scenes);
     }
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight bench: " << e.what() << "\n";
+    std::cerr << "fixedlight bench: " << error_text(e) << "\n";
     return kExitBadInput;
   }
   std::vector<fc::SceneBench> results;
@@ -411,7 +420,7 @@ int run_bench(const BenchArgs& a) {
         std::cerr << "bench: " << line << "\n";
       }));
     } catch (const std::exception& e) {
-      std::cerr << "fixedlight bench: " << e.what() << "\n";
+      std::cerr << "fixedlight bench: " << error_text(e) << "\n";
       return kExitBadInput;
     }
     fc::print_bench(std::cout, {results.back()});
@@ -421,7 +430,7 @@ int run_bench(const BenchArgs& a) {
     if (!a.json.empty()) fc::write_file_atomically(a.json, fc::bench_json(results).dump(2) + "\n");
     if (!a.plot.empty()) fc::write_file_atomically(a.plot, fc::bench_svg(results));
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight bench: " << e.what() << "\n";
+    std::cerr << "fixedlight bench: " << error_text(e) << "\n";
     return kExitFail;
   }
   return kExitOk;
@@ -441,7 +450,7 @@ int run_stress_check(const StressArgs& a) {
     try {
       fc::check_stress_file(file, r);
     } catch (const fl::scenes::ParseError& e) {
-      std::cerr << "fixedlight stress: " << e.what() << "\n";
+      std::cerr << "fixedlight stress: " << error_text(e) << "\n";
       return kExitBadInput;
     }
     if (r.failures.empty()) {
@@ -465,7 +474,7 @@ int run_stress(const StressArgs& a) {
       if (terminal) std::cerr << fmt::format("\r\033[Kstress: {} cases, {} failures", done, failures) << std::flush;
     });
   } catch (const std::exception& e) {
-    std::cerr << (terminal ? "\n" : "") << "fixedlight stress: " << e.what() << "\n";
+    std::cerr << (terminal ? "\n" : "") << "fixedlight stress: " << error_text(e) << "\n";
     return kExitFail;
   }
   if (terminal) std::cerr << "\r\033[K";
@@ -473,7 +482,7 @@ int run_stress(const StressArgs& a) {
   try {
     if (!a.json.empty()) fc::write_file_atomically(a.json, fc::stress_json(r).dump(2) + "\n");
   } catch (const std::exception& e) {
-    std::cerr << "fixedlight stress: " << e.what() << "\n";
+    std::cerr << "fixedlight stress: " << error_text(e) << "\n";
     return kExitFail;
   }
   return r.ok() ? kExitOk : kExitFail;
@@ -662,14 +671,22 @@ int main(int argc, char** argv) {
     const int code = app.exit(e);
     return code == 0 ? kExitOk : kExitBadInput;
   }
-  if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program, time_limit, input_args);
-  if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations, input_args);
-  if (record->parsed()) return run_record(record_args);
-  if (import->parsed()) return run_import(import_args);
-  conform_out.report = report;
-  if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
-  if (bench->parsed()) return run_bench(bench_args);
-  if (stress->parsed()) return run_stress(stress_args);
-  if (random->parsed()) return run_random(random_args);
-  return kExitBadInput;
+  const auto dispatch = [&] {
+    if (render->parsed()) return run_render(scene, out, backend, frame, !tgsi_program, time_limit, input_args);
+    if (compare->parsed()) return run_compare(scene, driver, json, compare_report, time_limit, variations, input_args);
+    if (record->parsed()) return run_record(record_args);
+    if (import->parsed()) return run_import(import_args);
+    conform_out.report = report;
+    if (conform->parsed()) return run_conform(conform_paths, driver, conform_out, time_limit);
+    if (bench->parsed()) return run_bench(bench_args);
+    if (stress->parsed()) return run_stress(stress_args);
+    if (random->parsed()) return run_random(random_args);
+    return kExitBadInput;
+  };
+  try {
+    return dispatch();
+  } catch (const std::bad_alloc& e) {  // anywhere, parsing included: said in words
+    std::cerr << "fixedlight: " << error_text(e) << "\n";
+    return kExitBadInput;
+  }
 }

@@ -1,5 +1,7 @@
 #include "call_checks.h"
 
+#include "fixedlight/scenes/glut_shapes.h"
+
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -163,6 +165,10 @@ void CallChecker::check(const FnInfo& info, const Call& call, std::span<const Ar
   check_not_modelled(info, call, sites);
   check_pointer_types(info, call, sites);
   check_read_length(info, call, sites);
+  if (const uint64_t vertices = glut_shape_vertices(call); vertices > kMaxShapeVertices)
+    throw ParseError(call.where, std::string(info.name) + " would make " + std::to_string(vertices) +
+                                     " vertices; a GLUT shape may have at most " + std::to_string(kMaxShapeVertices) +
+                                     " (its slices, stacks, sides or rings are too many)");
   if (info.fn == Fn::TexImage1D || info.fn == Fn::TexImage2D) check_image(info, call, sites);
   track_state(info, call);
 }

@@ -822,3 +822,27 @@ ShapeMesh glut_shape(const Call& c, double* first_solid_teapot, double* first_wi
 }
 
 }  // namespace fl::scenes
+
+namespace fl::scenes {
+
+uint64_t glut_shape_vertices(const Call& c) {
+  const auto n = [&](int i) { return c.args[i].integer; };
+  const auto count = [](int64_t a, int64_t b) {
+    return a > 0 && b > 0 ? static_cast<uint64_t>(a) * static_cast<uint64_t>(b) : uint64_t{0};
+  };
+  switch (c.fn) {
+    case Fn::glutSolidSphere:
+    case Fn::glutWireSphere:  // the poles and stacks - 1 rings of slices
+      return n(2) < 2 ? 0 : count(n(1), n(2) - 1) + 2;
+    case Fn::glutSolidCone:
+    case Fn::glutWireCone:  // the base centre, the cap ring and stacks + 1 side rings
+      return n(3) < 1 ? 0 : count(n(2), n(3) + 2) + 1;
+    case Fn::glutSolidTorus:
+    case Fn::glutWireTorus:
+      return n(2) < 2 || n(3) < 2 ? 0 : count(n(2), n(3));
+    default:
+      return 0;  // the cube, the platonic solids and the teapot have a fixed size
+  }
+}
+
+}  // namespace fl::scenes

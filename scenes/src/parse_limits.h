@@ -14,6 +14,11 @@ struct ParseLimits {
   std::size_t max_file_bytes = std::size_t{256} << 20;       // 256 MiB
   std::size_t max_array_elements = std::size_t{64} << 20;    // 64 Mi elements per array
   std::size_t max_total_array_bytes = std::size_t{512} << 20;  // all arrays together: one maximal GLdouble array
+  // What a scene expands to, counted as the parser creates it: its calls (sizeof(Call) each) and
+  // the frames a comparison keeps (the engine's and the reference's colour and depth, 16 bytes
+  // a pixel), so that a small file of many statements or buffer swaps is refused, not run
+  // out of memory.
+  std::size_t max_scene_bytes = std::size_t{4} << 30;  // 4 GiB
 };
 
 constexpr int kMaxWindowSize = 16384;

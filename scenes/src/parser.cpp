@@ -511,6 +511,7 @@ class Parser final : public NameResolver {
       first_gl_call_name_ = info.name;
     }
     checker_.check(info, c, sites);
+    charge(sizeof(Call), c.where, "its calls");
     scene_.calls.push_back(c);
     note_unmodelled(info, c);
     tracker_.call(info, c);
@@ -525,6 +526,7 @@ class Parser final : public NameResolver {
       if (right_after_flush) {
         scene_.frame_ends.back() = scene_.calls.size();
       } else {
+        charge(frame_bytes(), c.where, "the frames a comparison keeps");
         scene_.frame_ends.push_back(scene_.calls.size());
         tracker_.end_frame();
       }
@@ -790,6 +792,21 @@ class Parser final : public NameResolver {
   const ParseLimits limits_;
   std::unordered_map<std::string, uint32_t> arrays_;
   std::size_t total_array_bytes_ = 0;
+  std::size_t scene_bytes_ = 0;  // counted against ParseLimits::max_scene_bytes
+
+  // A frame as a comparison keeps it: the engine's and the reference's RGBA8 colour and 32-bit
+  // depth, at the window size in force.
+  std::size_t frame_bytes() const {
+    return std::size_t{16} * static_cast<std::size_t>(std::max(scene_.window_width, 1)) *
+           static_cast<std::size_t>(std::max(scene_.window_height, 1));
+  }
+  void charge(std::size_t bytes, const SourceLocation& where, const char* what) {
+    scene_bytes_ += bytes;
+    if (scene_bytes_ > limits_.max_scene_bytes)
+      throw ParseError(where, std::string("the scene takes more than ") + size_text(limits_.max_scene_bytes) +
+                                  " of memory here (" + what + "; " + std::to_string(scene_.calls.size()) + " calls, " +
+                                  std::to_string(scene_.frame_ends.size()) + " frames so far)");
+  }
   bool constant_only_ = false;  // in an array size or a static initialiser: array elements are not constants
   bool drawn_since_frame_end_ = false;
   std::optional<SourceLocation> first_gl_call_;

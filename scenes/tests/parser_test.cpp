@@ -1429,3 +1429,26 @@ TEST_CASE("GLU's viewing calls become the GL calls GLU makes", "[scenes][parser]
     CHECK(error_of("gluLookAt(0, 0, 5, 0, 0, 0, 0, 1);") == "t.scn:1:1: error: gluLookAt takes 9 arguments, got 8");
   }
 }
+
+TEST_CASE("what a scene expands to is counted as it is parsed: shapes, calls and kept frames", "[scenes][parser][limits]") {
+  // A GLUT shape is refused by its vertex count before anything is tessellated (2^31 - 1 slices
+  // reached 16.8 GB and died with std::bad_alloc).
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glutSolidCone(1, 1, 2147483647, 1);\n", "t.scn"),
+                    "t.scn:1:1: error: glutSolidCone would make 6442450942 vertices; a GLUT shape may have at most "
+                    "16777216 (its slices, stacks, sides or rings are too many)");
+  CHECK_THROWS_WITH(fl::scenes::parse_scene("glutWireTorus(1, 2, 70000, 70000);\n", "t.scn"),
+                    Catch::Contains("glutWireTorus would make 4900000000 vertices"));
+  CHECK_NOTHROW(fl::scenes::parse_scene("glutSolidSphere(1, 4000, 4000);\n", "t.scn"));
+  // 100,000 buffer swaps in a 2 MB file kept 6.45 GB of frames: refused where the budget is
+  // passed (a lowered budget here, so that the test allocates little).
+  fl::scenes::detail::ParseLimits small;
+  small.max_scene_bytes = std::size_t{1} << 20;  // 1 MiB: 16 frames of 64 x 64
+  std::string swaps = "glutInitWindowSize(64, 64);\n";
+  for (int i = 0; i < 100; ++i) swaps += "glutSwapBuffers();\n";
+  CHECK_THROWS_WITH(fl::scenes::detail::parse_scene(swaps, "t.scn", small),
+                    Catch::StartsWith("t.scn:") && Catch::Contains("more than 1 MiB of memory") &&
+                        Catch::Contains("the frames a comparison keeps"));
+  std::string calls;
+  for (int i = 0; i < 10000; ++i) calls += "glEnd();\n";
+  CHECK_THROWS_WITH(fl::scenes::detail::parse_scene(calls, "t.scn", small), Catch::Contains("its calls"));
+}

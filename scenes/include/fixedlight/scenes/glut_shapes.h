@@ -119,4 +119,11 @@ ShapeMesh glut_wire_teapot(double size, double first_call_size);
 struct Call;
 ShapeMesh glut_shape(const Call& c, double* first_solid_teapot, double* first_wire_teapot);
 
+// The vertices a GLUT shape call's mesh holds (0 for any other call, or one that draws nothing),
+// counted in 64 bits from its slices, stacks, sides and rings before anything is allocated; a
+// call past kMaxShapeVertices is refused by the parser (about 1 GB of the engine's memory per
+// 16 Mi vertices, measured on a 4000 x 4000 sphere).
+inline constexpr uint64_t kMaxShapeVertices = uint64_t{1} << 24;
+uint64_t glut_shape_vertices(const Call& c);
+
 }  // namespace fl::scenes
