@@ -1,4 +1,4 @@
-// PNG through libpng, EXR through OpenEXR, both via a temporary file and a rename.
+// PNG through libpng, EXR through OpenEXR, both encoded in memory and written by write_output.
 #include "fixedlight/conformance/image_io.h"
 
 #include "fixedlight/raster/raster_constants.h"
@@ -7,11 +7,13 @@
 #include <ImfFrameBuffer.h>
 #include <ImfHeader.h>
 #include <ImfInputFile.h>
+#include <ImfIO.h>
 #include <ImfOutputFile.h>
 #include <png.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstring>
 #include <cstdio>
 #include <fstream>
 #include <stdexcept>
@@ -20,28 +22,36 @@
 namespace fl::conformance {
 namespace {
 
-std::filesystem::path temporary_beside(const std::filesystem::path& file) {
-  std::filesystem::path t = file;
-  t += ".tmp" + std::to_string(::getpid());
-  return t;
+// PNG bytes gathered in memory (png_set_write_fn), written by write_output.
+void png_append(png_structp png, png_bytep data, png_size_t n) {
+  static_cast<std::string*>(png_get_io_ptr(png))->append(reinterpret_cast<const char*>(data), n);
 }
+void png_no_flush(png_structp) {}
 
-void commit(const std::filesystem::path& tmp, const std::filesystem::path& file) {
-  std::error_code ec;
-  std::filesystem::rename(tmp, file, ec);
-  if (ec) {
-    std::filesystem::remove(tmp, ec);
-    throw std::runtime_error(file.string() + ": cannot write: " + ec.message());
+// EXR bytes gathered in memory, written by write_output.
+class StringOStream final : public Imf::OStream {
+ public:
+  StringOStream() : Imf::OStream("memory") {}
+  void write(const char c[], int n) override {
+    const std::size_t end = pos_ + static_cast<std::size_t>(n);
+    if (bytes_.size() < end) bytes_.resize(end);
+    std::memcpy(bytes_.data() + pos_, c, static_cast<std::size_t>(n));
+    pos_ = end;
   }
-}
+  uint64_t tellp() override { return pos_; }
+  void seekp(uint64_t pos) override { pos_ = static_cast<std::size_t>(pos); }
+  std::string& bytes() { return bytes_; }
+
+ private:
+  std::string bytes_;
+  std::size_t pos_ = 0;
+};
 
 struct PngWriter {
   png_structp png = nullptr;
   png_infop info = nullptr;
-  FILE* fp = nullptr;
   ~PngWriter() {
     if (png) png_destroy_write_struct(&png, info ? &info : nullptr);
-    if (fp) std::fclose(fp);
   }
 };
 
@@ -95,34 +105,18 @@ FloatImage to_float_image(const Frame& frame) {
   return img;
 }
 
-void write_file_atomically(const std::filesystem::path& file, const std::string& bytes) {
-  const auto tmp = temporary_beside(file);
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    if (!out) throw std::runtime_error(file.string() + ": cannot open for writing");
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    out.close();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(file.string() + ": write failed");
-    }
-  }
-  commit(tmp, file);
-}
+void write_file_atomically(const std::filesystem::path& file, const std::string& bytes) { write_output(file, bytes); }
 
 void write_png(const std::filesystem::path& file, const Rgba8Image& image) {
-  const auto tmp = temporary_beside(file);
+  std::string bytes;
   {
     PngWriter w;
-    w.fp = std::fopen(tmp.c_str(), "wb");
-    if (!w.fp) throw std::runtime_error(file.string() + ": cannot open for writing");
     w.png = png_create_write_struct(PNG_LIBPNG_VER_STRING, nullptr, nullptr, nullptr);
     w.info = w.png ? png_create_info_struct(w.png) : nullptr;
     bool failed = !w.png || !w.info;
     if (!failed && setjmp(png_jmpbuf(w.png))) failed = true;
     if (!failed) {
-      png_init_io(w.png, w.fp);
+      png_set_write_fn(w.png, &bytes, png_append, png_no_flush);
       png_set_IHDR(w.png, w.info, static_cast<png_uint_32>(image.width), static_cast<png_uint_32>(image.height), 8,
                    PNG_COLOR_TYPE_RGBA, PNG_INTERLACE_NONE, PNG_COMPRESSION_TYPE_DEFAULT, PNG_FILTER_TYPE_DEFAULT);
       png_write_info(w.png, w.info);
@@ -131,17 +125,13 @@ void write_png(const std::filesystem::path& file, const Rgba8Image& image) {
         png_write_row(w.png, image.rgba.data() + static_cast<std::size_t>(y) * image.width * 4);
       png_write_end(w.png, nullptr);
     }
-    if (failed || std::fflush(w.fp) != 0) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw std::runtime_error(file.string() + ": PNG encoding failed");
-    }
+    if (failed) throw std::runtime_error(file.string() + ": PNG encoding failed");
   }
-  commit(tmp, file);
+  write_output(file, bytes);
 }
 
 void write_exr(const std::filesystem::path& file, const FloatImage& image) {
-  const auto tmp = temporary_beside(file);
+  StringOStream stream;
   try {
     Imf::Header header(image.width, image.height);
     for (const char* c : {"R", "G", "B", "A"}) header.channels().insert(c, Imf::Channel(Imf::FLOAT));
@@ -158,15 +148,13 @@ void write_exr(const std::filesystem::path& file, const FloatImage& image) {
     if (!image.depth.empty())
       fb.insert("Z", Imf::Slice(Imf::FLOAT, (char*)(image.depth.data() + last), sizeof(float),
                                 -static_cast<std::ptrdiff_t>(w) * static_cast<std::ptrdiff_t>(sizeof(float))));
-    Imf::OutputFile out(tmp.c_str(), header);
+    Imf::OutputFile out(stream, header);
     out.setFrameBuffer(fb);
     out.writePixels(image.height);
   } catch (const std::exception& e) {
-    std::error_code ec;
-    std::filesystem::remove(tmp, ec);
     throw std::runtime_error(file.string() + ": EXR encoding failed: " + e.what());
   }
-  commit(tmp, file);
+  write_output(file, stream.bytes());
 }
 
 Rgba8Image read_png(const std::filesystem::path& file) {

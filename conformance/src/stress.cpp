@@ -491,11 +491,11 @@ void check_stress_scene(const scenes::Scene& scene, const StressCase* generated,
           const lighting::LightTerms& L = t.light[std::size_t(l)];
           for (double factor : {L.specular_factor, L.spot_factor, L.attenuation})
             beyond_float = beyond_float || !(std::fabs(factor) < double(FLT_MAX) / 16.0);
-          const double k = L.attenuation * L.spot_factor;
-          const bool k_lost = underflows(L.spot_factor) || underflows(k);
+          const double att_spot = L.attenuation * L.spot_factor;
+          const bool k_lost = underflows(L.spot_factor) || underflows(att_spot);
           beyond_float = beyond_float ||
-                         ((k_lost || underflows(k * L.n_dot_vp)) && matters(L.primary_part)) ||
-                         ((k_lost || underflows(L.specular_factor) || underflows(k * L.specular_factor)) &&
+                         ((k_lost || underflows(att_spot * L.n_dot_vp)) && matters(L.primary_part)) ||
+                         ((k_lost || underflows(L.specular_factor) || underflows(att_spot * L.specular_factor)) &&
                           matters(L.specular_part));
         }
         for (int l = 0; l < t.lights; ++l)

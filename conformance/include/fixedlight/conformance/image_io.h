@@ -45,7 +45,12 @@ void write_exr(const std::filesystem::path& file, const FloatImage& image);
 Rgba8Image read_png(const std::filesystem::path& file);
 FloatImage read_exr(const std::filesystem::path& file);
 
-// Writes bytes to `file` through a temporary file and a rename.
-void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);
+// Writes bytes to an output the user named (output_file.cpp): a regular file, a new path or the
+// file a given symbolic link names through a temporary file (mkstemp, in its folder) and a
+// rename, so that it is whole or not at all; a device, a pipe or "-" (standard output) in
+// place; a folder refused. Temporary files are removed on SIGTERM, SIGINT and SIGHUP. Throws
+// std::runtime_error naming the file and the reason. The PNG and EXR writers end here too.
+void write_output(const std::filesystem::path& file, const std::string& bytes);
+void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);  // = write_output
 
 }  // namespace fl::conformance
