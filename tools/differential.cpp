@@ -490,7 +490,7 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
       dc.verdict = c.verdict;
       dc.reason = c.reason;
       if (c.defect) dc.defect = c.defect->id;
-      for (const conformance::KnownDefect* more : {c.second_defect, c.third_defect})
+      for (const conformance::KnownDefect* more : {c.second_defect, c.third_defect, c.fourth_defect})
         if (more) dc.also.push_back(more->id);
       auto& per = driver == conformance::Driver::Llvmpipe ? summary.llvmpipe : summary.softpipe;
       ++per.scenes;

@@ -612,15 +612,34 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     }
     // Three defects at once (random seed 461: a projective modelview's two with a pending
     // glMaterial): the closest pair with each other variation, greedily, not every triple.
-    if (have_best)
-      for (std::size_t k = 0; k < helping.size(); ++k) {
-        if (k == best_i || k == best_j) continue;
-        if (try_variations(helping[best_i].second | helping[best_j].second | helping[k].second).explains) {
-          c.second_defect = helping[best_j].first;
-          c.third_defect = helping[k].first;
-          return helping[best_i].first;
-        }
+    if (!have_best) return nullptr;
+    const uint32_t pair_bits = helping[best_i].second | helping[best_j].second;
+    std::size_t best_k = 0;
+    VariationTrial best_triple;
+    bool have_triple = false;
+    for (std::size_t k = 0; k < helping.size(); ++k) {
+      if (k == best_i || k == best_j) continue;
+      const VariationTrial t = try_variations(pair_bits | helping[k].second);
+      if (t.explains) {
+        c.second_defect = helping[best_j].first;
+        c.third_defect = helping[k].first;
+        return helping[best_i].first;
       }
+      if (t.structure_ok && (!have_triple || nearer(t, best_triple.vertices_outside, best_triple.colour_difference)))
+        best_triple = t, best_k = k, have_triple = true;
+    }
+    // Four (random seed 3854 on llvmpipe: a pending glMaterial, shininess 0, a glColor3f after
+    // glColor4f and llvmpipe's pow(0, 0)): the closest triple with each other one, greedily.
+    if (!have_triple) return nullptr;
+    for (std::size_t l = 0; l < helping.size(); ++l) {
+      if (l == best_i || l == best_j || l == best_k) continue;
+      if (try_variations(pair_bits | helping[best_k].second | helping[l].second).explains) {
+        c.second_defect = helping[best_j].first;
+        c.third_defect = helping[best_k].first;
+        c.fourth_defect = helping[l].first;
+        return helping[best_i].first;
+      }
+    }
     return nullptr;
   };
   // The registered defect with a signature: where only the spec mode differs, every condition
@@ -734,6 +753,12 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                              d->id, c.second_defect->id, c.third_defect->id, problems.front(),
                              d->variation_for(driver)->name, c.second_defect->variation_for(driver)->name,
                              lighting::describe_spec_conditions(lighting::kTwoSidedPerVertexBackMaterial));
+    else if (c.fourth_defect)
+      c.reason = fmt::format("{}, {}, {} and {}: {}; recognised by their behaviour: the engine with variations {}, {}, {} "
+                             "and {} together matches the reference (no three of those tried do)",
+                             d->id, c.second_defect->id, c.third_defect->id, c.fourth_defect->id, problems.front(),
+                             d->variation_for(driver)->name, c.second_defect->variation_for(driver)->name,
+                             c.third_defect->variation_for(driver)->name, c.fourth_defect->variation_for(driver)->name);
     else if (c.third_defect)
       c.reason = fmt::format("{}, {} and {}: {}; recognised by their behaviour: the engine with variations {}, {} and {} "
                              "together matches the reference (no two of them do)",
@@ -967,6 +992,8 @@ void print_comparison(std::ostream& os, const SceneComparison& c) {
                       c.second_defect->title);
   if (c.third_defect)
     os << fmt::format("known reference defect recognised with it: {} ({})\n", c.third_defect->id, c.third_defect->title);
+  if (c.fourth_defect)
+    os << fmt::format("known reference defect recognised with it: {} ({})\n", c.fourth_defect->id, c.fourth_defect->title);
   os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
 }
 
@@ -1036,6 +1063,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
     j["known_defect_by"] = c.defect_by_signature ? "signature" : c.defect_by_behaviour ? "behaviour" : "scene list";
     if (c.second_defect) j["second_known_defect"] = c.second_defect->id;
     if (c.third_defect) j["third_known_defect"] = c.third_defect->id;
+    if (c.fourth_defect) j["fourth_known_defect"] = c.fourth_defect->id;
   }
   j["not_comparable"] = nlohmann::json::array();
   for (const auto& nc : c.not_comparable)

@@ -269,7 +269,7 @@ std::string html_report(const RunSummary& s, const std::filesystem::path& dir) {
                          : c.defect_by_behaviour ? "<p>Known reference defect recognised by its behaviour: <b>"
                                                  : "<p>Listed known reference defect: <b>") +
              h(c.defect->id) + "</b>, " + h(c.defect->title) + "</p>\n";
-    for (const KnownDefect* more : {c.second_defect, c.third_defect})
+    for (const KnownDefect* more : {c.second_defect, c.third_defect, c.fourth_defect})
       if (more)
         out += "<p>Known reference defect recognised with it: <b>" + h(more->id) + "</b>, " + h(more->title) + "</p>\n";
     if (!c.notes.empty()) {

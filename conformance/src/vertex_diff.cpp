@@ -196,8 +196,10 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
   // Whether reference[b, b + 3) are the three lines or three points of one triangle (the
   // unfilled stage's order: lines v2-v0, v0-v1, v1-v2; points v0, v1, v2) whose winding is below
   // float resolution: a sliver the reference drew in a polygon mode where the engine culled it.
-  const auto reference_unfilled_sliver = [&](std::size_t b) {
-    if (b + 3 > reference.size()) return false;
+  // Only where a triangle begins (the engine's token says so: both streams are in step up to
+  // there), or three points of two neighbouring triangles could pass for one sliver (seed 1717).
+  const auto reference_unfilled_sliver = [&](std::size_t b, std::size_t a) {
+    if (b + 3 > reference.size() || a >= engine.size() || !engine[a].first_of_triangle) return false;
     const auto& t0 = reference[b];
     const auto& t1 = reference[b + 1];
     const auto& t2 = reference[b + 2];
@@ -228,7 +230,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       if (k > 0 && !strict) {
         const auto& e = engine[a + k];
         const bool engine_next = engine_sliver(a + k) || (e.sliver && engine[a + k - 1].sliver != e.sliver);
-        if (engine_next || reference_sliver(b + k) || reference_unfilled_sliver(b + k)) return true;
+        if (engine_next || reference_sliver(b + k) || reference_unfilled_sliver(b + k, a + k)) return true;
       }
       if (!same_place(engine[a + k], reference[b + k])) return false;
     }
@@ -245,7 +247,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
     // (engine tokens, reference tokens) the sliver took there: culled on one side, drawn
     // otherwise on the other, or two neighbouring slivers each kept on one side only.
     std::vector<std::pair<std::size_t, std::size_t>> options;
-    const std::size_t r_group = reference_sliver(b) ? 1 : reference_unfilled_sliver(b) ? 3 : 0;
+    const std::size_t r_group = reference_sliver(b) ? 1 : reference_unfilled_sliver(b, a) ? 3 : 0;
     if (group) options.emplace_back(group, 0);
     for (std::size_t m = 1; group && m <= 3 && b + m <= reference.size() && on_corners(a, group, b, m); ++m)
       options.emplace_back(group, m);
@@ -281,7 +283,7 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
     const bool group_start = engine[i].sliver && (i == 0 || engine[i - 1].sliver != engine[i].sliver);
     const bool parted = !same_place(engine[i], reference[j]) ||
                         (group_start && !in_place(i, j, engine_group(i))) ||
-                        (!engine[i].sliver && reference_unfilled_sliver(j) && !in_place(i, j, 3));
+                        (!engine[i].sliver && reference_unfilled_sliver(j, i) && !in_place(i, j, 3));
     if (parted && resync_at_sliver(i, j)) continue;
     const auto& e = engine[i];
     const auto& r = reference[j];
@@ -296,8 +298,11 @@ VertexDiff diff_vertices(Arithmetic mode, Driver driver, const std::vector<raste
       diff.structure_message = os.str();
       return diff;
     }
-    // A sliver both sides: another sliver of the same fan kept, at the same place in the stream.
-    const bool sliver = engine_sliver(i) && reference_sliver(j);
+    // A sliver both sides: another sliver of the same fan kept, at the same place in the stream;
+    // or a sliver's line or point, whose face (colour) rounding chose on each side (random seed
+    // 1933: a teapot's pole in GL_LINE mode, the plain float mode's back colour where llvmpipe's
+    // fused viewport gave the front one).
+    const bool sliver = (engine_sliver(i) && reference_sliver(j)) || engine[i].sliver != 0;
     // A clipped triangle may start at another of its vertices: where a vertex lies on a clip
     // plane, which side rounding puts it on decides where the clipper's polygon begins, and GL
     // does not order a clipped polygon's vertices (GL 2.1 section 2.12). Paired in the rotation that matches.

@@ -382,7 +382,8 @@ TEST_CASE("random seeds 2001-3000: slivers in polygon modes, clipped vertices af
           "[conformance][defects]") {
   for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
     for (const char* scene : {"teapot_pole_slivers_line_mode.scn", "cone_apex_slivers_point_mode.scn",
-                              "cone_apex_slivers_point_mode_two_sided.scn"}) {
+                              "cone_apex_slivers_point_mode_two_sided.scn", "teapot_pole_points_shared_corners.scn",
+                              "cone_apex_points_neighbour_triangles.scn", "teapot_pole_lines_two_sided_face.scn"}) {
       const fc::SceneComparison c = compare_corpus(scene, driver);
       INFO(scene << ": " << c.reason);
       CHECK(c.verdict == fc::Verdict::Pass);
@@ -415,4 +416,23 @@ TEST_CASE("random seeds 2001-3000: slivers in polygon modes, clipped vertices af
       CHECK(c.third_defect->id == "two-sided-back-material-x-only");
     }
   }
+}
+
+TEST_CASE("four defects on one scene are named together: the closest triple and one more", "[conformance][defects]") {
+  const fc::SceneComparison c = compare_corpus("four_defects_llvmpipe_pow.scn", fc::Driver::Llvmpipe);
+  INFO(c.reason);
+  CHECK(c.verdict == fc::Verdict::KnownDefect);
+  REQUIRE(c.defect != nullptr);
+  REQUIRE(c.second_defect != nullptr);
+  REQUIRE(c.third_defect != nullptr);
+  REQUIRE(c.fourth_defect != nullptr);
+  CHECK(std::set<std::string>{c.defect->id, c.second_defect->id, c.third_defect->id, c.fourth_defect->id} ==
+        std::set<std::string>{"shininess-zero-lit-exponent", "color-material-enable-keeps-pending-material",
+                              "color3-keeps-stale-alpha", "llvmpipe-pow-zero-zero"});
+  // The same scene on softpipe needs only the first three.
+  const fc::SceneComparison s = compare_corpus("four_defects_llvmpipe_pow.scn", fc::Driver::Softpipe);
+  INFO(s.reason);
+  CHECK(s.verdict == fc::Verdict::KnownDefect);
+  CHECK(s.third_defect != nullptr);
+  CHECK(s.fourth_defect == nullptr);
 }

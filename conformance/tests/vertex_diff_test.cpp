@@ -18,6 +18,7 @@ FeedbackItem<T> triangle(double ax, double ay, double bx, double by, double cx, 
   FeedbackItem<T> t;
   t.token = FeedbackToken::Polygon;
   t.count = 3;
+  t.first_of_triangle = true;
   const double xy[3][2] = {{ax, ay}, {bx, by}, {cx, cy}};
   for (int k = 0; k < 3; ++k) {
     t.v[k].window = {T(xy[k][0]), T(xy[k][1]), T(0.5)};
@@ -107,6 +108,7 @@ std::vector<FeedbackItem<T>> unfilled(const FeedbackItem<T>& t, FeedbackToken to
     FeedbackItem<T> p;
     p.token = token;
     p.sliver = sliver_id;
+    p.first_of_triangle = k == 0;
     if (token == FeedbackToken::Point) {
       p.count = 1;
       p.v[0] = t.v[k];

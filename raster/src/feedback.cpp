@@ -2,6 +2,8 @@
 // modes) -> polygon mode -> tokens, as draw_pipe_validate.c orders Mesa's stages for feedback.
 #include "fixedlight/raster/feedback.h"
 
+#include <utility>
+
 #include <GL/gl.h>
 
 #include <algorithm>
@@ -93,11 +95,13 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
   const bool flatshade_stage = unfilled && flat;
 
   uint32_t sliver = 0;  // the unfilled triangle being emitted is this sliver (0: none)
+  bool triangle_begins = false;  // the next point or line is its triangle's first token
   auto point = [&](const PostVertex<T>& v, const Vec4<T>* other = nullptr) {
     FeedbackItem<T> item;
     item.token = FeedbackToken::Point;
     item.draw_index = d.draw_index;
     item.sliver = sliver;
+    item.first_of_triangle = std::exchange(triangle_begins, false);
     emit_vertex(item, v, other);
     items_.push_back(item);
   };
@@ -108,6 +112,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
     reset_pending_ = false;
     item.draw_index = d.draw_index;
     item.sliver = sliver;
+    item.first_of_triangle = std::exchange(triangle_begins, false);
     emit_vertex(item, a, other_a);
     emit_vertex(item, b, other_b);
     items_.push_back(item);
@@ -177,6 +182,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         item.token = FeedbackToken::Polygon;
         item.draw_index = d.draw_index;
         item.winding_ambiguous = wind.ambiguous;
+        item.first_of_triangle = true;
         for (int k = 0; k < 3; ++k) emit_vertex(item, v[k], alt ? &other[k] : nullptr);
         items_.push_back(item);
         continue;
@@ -189,6 +195,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         item.token = FeedbackToken::Polygon;
         item.draw_index = d.draw_index;
         item.winding_ambiguous = wind.ambiguous;
+        item.first_of_triangle = true;
         for (const auto& x : v) emit_vertex(item, x);
         items_.push_back(item);
         continue;
@@ -197,6 +204,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
                                                                           double(v[1].window.x), double(v[1].window.y),
                                                                           double(v[2].window.x), double(v[2].window.y));
       sliver = below ? ++slivers_ : 0;
+      triangle_begins = true;
       // The lines and points of an ambiguous winding, like its polygon, take either face's colour
       // (random seed 2698: the twoside stage and the unfilled stage read a zero float determinant
       // as different faces, front colours on the back face's points).
@@ -212,6 +220,7 @@ void FeedbackEmitter<A>::draw(const ProcessedDraw<A>& d, DrawPath path) {
         if ((t.flags & kEdge2) && v[2].edgeflag) point(v[2], o(2));
       }
       sliver = 0;
+      triangle_begins = false;
     }
   }
 }

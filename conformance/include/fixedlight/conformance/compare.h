@@ -105,6 +105,8 @@ struct SceneComparison {
   // or (third_by_signature) a pair's variations leave exactly the third's signature.
   const KnownDefect* third_defect = nullptr;
   bool third_by_signature = false;
+  const KnownDefect* fourth_defect = nullptr;  // the closest triple and one more
+
   // The conditions found on the spec mode's vertices outside tolerance (lighting::SpecCondition
   // bits), and whether every one of them has one.
   uint32_t spec_conditions = 0;

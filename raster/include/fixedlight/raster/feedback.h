@@ -45,6 +45,9 @@ struct FeedbackItem {
   // winding is below float resolution carry the same non-zero number, so that the diff can take
   // them as one sliver where the reference's rounding chose the other face's mode.
   uint32_t sliver = 0;
+  // Every mode: the first token a triangle gave (its polygon, or its first line or point in a
+  // polygon mode), so that the diff knows where a triangle's tokens begin in both streams.
+  bool first_of_triangle = false;
   FeedbackVertex<T> v[3];
 };
 
