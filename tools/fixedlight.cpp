@@ -9,6 +9,9 @@
 #include <fmt/format.h>
 
 #include <cstdio>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <new>
 #include <iostream>
@@ -39,6 +42,7 @@ namespace {
 constexpr int kExitOk = 0;
 constexpr int kExitFail = 1;
 constexpr int kExitBadInput = 2;
+constexpr int kExitReferenceFault = 3;  // the reference crashed, hung past its time limit or failed
 
 // An exception as the user reads it: out of memory said in words, never as "std::bad_alloc".
 std::string error_text(const std::exception& e) {
@@ -47,6 +51,30 @@ std::string error_text(const std::exception& e) {
            "under \"Limits and exit codes\")";
   return e.what();
 }
+
+// Seconds as a limit: a finite number in [0.001, 10^7] (NaN, infinity and 1e308 are not "no
+// limit", and a negative one is no time at all).
+const CLI::Validator kSeconds = CLI::Validator(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || *end != '\0' || !std::isfinite(v) || v < 0.001 || v > 1e7)
+        return "seconds must be a number from 0.001 to 10000000, not " + text;
+      return {};
+    },
+    "SECONDS");
+
+// A seed: a decimal number from 0 to 2^64 - 1, nothing else (-1 and 2^64 were taken as 2^64 - 1).
+const CLI::Validator kSeed = CLI::Validator(
+    [](std::string& text) -> std::string {
+      if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
+        return "a seed is a decimal number from 0 to 18446744073709551615, not " + text;
+      errno = 0;
+      std::strtoull(text.c_str(), nullptr, 10);
+      if (errno == ERANGE) return "a seed is a decimal number from 0 to 18446744073709551615, not " + text;
+      return {};
+    },
+    "SEED");
 
 fc::Driver parse_driver(const std::string& s) {
   return s == "softpipe" ? fc::Driver::Softpipe : fc::Driver::Llvmpipe;
@@ -232,8 +260,14 @@ int run_compare(const std::string& source, const std::string& driver, const std:
   }
   if (c.verdict == fc::Verdict::Error) {
     std::cerr << "fixedlight compare: " << c.reason << "\n";
-    return c.reference_status == fc::ReferenceRun::Status::BadInput || c.renderer.empty() ? kExitBadInput
-                                                                                          : kExitFail;
+    switch (c.reference_status) {
+      case fc::ReferenceRun::Status::BadInput: return kExitBadInput;
+      case fc::ReferenceRun::Status::Crashed:
+      case fc::ReferenceRun::Status::TimedOut:
+      case fc::ReferenceRun::Status::Failed: return kExitReferenceFault;  // the input was fine
+      case fc::ReferenceRun::Status::Ok: break;
+    }
+    return kExitFail;
   }
   return c.verdict == fc::Verdict::Fail ? kExitFail : kExitOk;
 }
@@ -569,7 +603,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"engine", "osmesa"}));
   render->add_option("--frame", frame, "Frame number, from 0 (default: the last)");
   render->add_option("--time-limit", time_limit, "Seconds the rendering may take (default 120); nothing is written past it")
-      ->check(CLI::Range(0.001, 1e7));
+      ->check(kSeconds);
   bool tgsi_program = false;
   render->add_flag("--softpipe-lighting", tgsi_program,
                    "Engine: light vertices as softpipe's tgsi_exec does (default: as llvmpipe's JIT, whose pixels the rasterizer reproduces)");
@@ -581,7 +615,7 @@ int main(int argc, char** argv) {
   compare->add_option("--driver", driver, "The reference's gallium driver")
       ->check(CLI::IsMember({"llvmpipe", "softpipe"}));
   compare->add_option("--json", json, "Also write every figure as JSON to this file");
-  compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)");
+  compare->add_option("--time-limit", time_limit, "Seconds the reference may take (default 120)")->check(kSeconds);
   std::vector<std::string> variations;
   std::string compare_report;
   compare->add_option("--report", compare_report,
@@ -598,7 +632,8 @@ int main(int argc, char** argv) {
   conform->add_option("--driver", driver, "The reference's gallium driver, or both")
       ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
   conform->add_option("--report", report, "Write a report folder (summary and per-scene JSON)");
-  conform->add_option("--time-limit", time_limit, "Seconds the reference may take per scene (default 120)");
+  conform->add_option("--time-limit", time_limit, "Seconds the reference may take per scene (default 120)")
+      ->check(kSeconds);
   ConformOutputs conform_out;
   conform->add_option("--json", conform_out.json, "Write every figure of every comparison as JSON to this file");
   conform->add_option("--junit", conform_out.junit,
@@ -616,7 +651,7 @@ int main(int argc, char** argv) {
   record->add_option("--events", record_args.events, "Keyboard, mouse and menu events for the program, one per line")
       ->check(CLI::ExistingFile);
   record->add_option("--time-limit", record_args.time_limit, "Seconds the program may run (default 60)")
-      ->check(CLI::Range(0.001, 1e7));
+      ->check(kSeconds);
   record->add_option("command", record_args.command, "The program and its arguments, after --")->required();
 
   ImportArgs import_args;
@@ -641,9 +676,11 @@ int main(int argc, char** argv) {
   StressArgs stress_args;
   CLI::App* stress = app.add_subcommand(
       "stress", "Random lighting states with extremes through the spec, float and fast modes (and a sample through OSMesa): check the invariants");
-  stress->add_option("--seed", stress_args.options.seed, "Seed (default 1): the same seed gives the same cases");
+  stress->add_option("--seed", stress_args.options.seed, "Seed (default 1): the same seed gives the same cases")
+      ->check(kSeed);
   stress->add_option("--cases", stress_args.options.cases, "Cases to run (default 1000)")->check(CLI::Range(1, 100000000));
-  stress->add_option("--seconds", stress_args.options.seconds, "Stop after this many seconds (default: no limit)")
+  stress->add_option("--seconds", stress_args.options.seconds,
+                     "Stop after this many seconds (default, or 0: no limit)")
       ->check(CLI::Range(0.0, 1e7));
   stress->add_option("--osmesa-every", stress_args.options.osmesa_every,
                      "Also compare every N-th case with OSMesa softpipe (default 50; 0: never)")

@@ -248,6 +248,7 @@ SceneComparison compare_scene(const std::filesystem::path& scene_file, const Com
     name_comparison(c, scene_file, options);
     c.driver = options.driver;
     c.verdict = Verdict::Error;
+    c.reference_status = ReferenceRun::Status::BadInput;  // the scene's fault, not the reference's
     c.reason = e.what();
     return c;
   }

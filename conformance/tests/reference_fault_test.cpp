@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -181,4 +182,26 @@ TEST_CASE("a serving reference child that crashes or hangs is replaced for the n
     const fc::ReferenceRun run = server.run(kScene, o);
     CHECK(run.status != fc::ReferenceRun::Status::Ok);
   }
+}
+
+TEST_CASE("compare's exit code tells a reference fault (3) from bad input (2) and bad arguments (2)",
+          "[conformance][fault]") {
+  const std::string exe = FL_FIXEDLIGHT_EXE;
+  const auto exit_code = [](const std::string& command) {
+    const int status = std::system((command + " > /dev/null 2>&1").c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  };
+  {
+    FakeReference crash("kill -SEGV $$");
+    CHECK(exit_code(exe + " compare " + kScene.string()) == 3);  // the input was fine
+  }
+  const fs::path bad = fs::temp_directory_path() / ("fl-bad-" + std::to_string(getpid()) + ".scn");
+  std::ofstream(bad) << "glBegin(GL_TRIANGLES;\n";
+  CHECK(exit_code(exe + " compare " + bad.string()) == 2);
+  fs::remove(bad);
+  // Seconds and seeds are checked: NaN, infinity and negative limits, and seeds past 2^64 - 1.
+  for (const char* limit : {"nan", "inf", "-1", "1e308"})
+    CHECK(exit_code(exe + " compare " + kScene.string() + " --time-limit " + limit) == 2);
+  CHECK(exit_code(exe + " stress --cases 1 --seed -1") == 2);
+  CHECK(exit_code(exe + " stress --cases 1 --seed 18446744073709551616") == 2);
 }
