@@ -545,7 +545,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     const KnownDefect* with_signature = nullptr;
     uint64_t with_signature_outside = 0;
     // Only where the signature alone does not hold (the signature's own defect is named by it).
-    const bool base_is_back_x_only = float_outside_is_back_x_only(c.float_diff, draw_inputs);
+    // (in the vertices, or in the pixels alone where everything else matches)
+    const bool base_is_back_x_only =
+        float_outside_is_back_x_only(c.float_diff, draw_inputs) ||
+        (c.float_diff.pass() && c.float_sums.out_of_tolerance == 0 && !pixels_pass && pixels_back_x_only(c.pixels));
     const double base_difference = colour_difference(c.float_diff);
     for (const KnownDefect& d : known_defects()) {
       const KnownDefect::Variation* v = d.variation_for(std::string(driver_name(options.driver)));
@@ -600,7 +603,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
           const bool closer =
               t.structure_ok && (!have_best || nearer(t, best.vertices_outside, best.colour_difference));
           if (closer) best = t, best_i = i, best_j = j, have_best = true;
-          if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature) pair_with_signature = {i, j};
+          if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature &&
+              nearer(t, c.float_diff.out_of_tolerance, base_difference))
+            pair_with_signature = {i, j};
         }
     if (pair_with_signature) {
       if (const KnownDefect* x_only = defect_with_signature(lighting::kTwoSidedPerVertexBackMaterial)) {

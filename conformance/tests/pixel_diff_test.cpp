@@ -144,7 +144,7 @@ TEST_CASE("PNG and EXR files read back as written, bottom row first", "[conforma
   CHECK(eback.depth == exr.depth);
 
   CHECK_THROWS_WITH(fc::read_png(dir / "a.exr"), Catch::Contains("a.exr: not a PNG file"));
-  CHECK_THROWS_WITH(fc::write_png(dir / "missing" / "b.png", png), Catch::Contains("b.png: cannot open"));
+  CHECK_THROWS_WITH(fc::write_png(dir / "missing" / "b.png", png), Catch::Contains("b.png: cannot write: No such file or directory"));
   CHECK_FALSE(fs::exists(dir / "missing"));
   fs::remove_all(dir);
 }
