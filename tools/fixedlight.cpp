@@ -628,7 +628,7 @@ int main(int argc, char** argv) {
   std::string report;
   CLI::App* conform = app.add_subcommand("conform", "Compare every scene of the corpus (or the given ones) and summarise");
   conform->add_option("scenes", conform_paths,
-                      "Scene files, C programs, traces, or folders of them (default: scenes/corpus)");
+                      "Scene files, C programs, traces, or folders of them, not searched below (default: scenes/corpus)");
   conform->add_option("--driver", driver, "The reference's gallium driver, or both")
       ->check(CLI::IsMember({"llvmpipe", "softpipe", "both"}));
   conform->add_option("--report", report, "Write a report folder (summary and per-scene JSON)");

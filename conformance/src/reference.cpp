@@ -244,7 +244,10 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
   posix_spawn_file_actions_addclose(&fa, out[0]);
   posix_spawn_file_actions_addclose(&fa, out[1]);
-  std::vector<std::string> args = {scene_file.string()};
+  // A relative name that begins with '-' would be read as an option: "./" in front of it.
+  std::string scene_arg = scene_file.string();
+  if (!scene_arg.empty() && scene_arg.front() == '-') scene_arg = "./" + scene_arg;
+  std::vector<std::string> args = {scene_arg};
   if (!options.feedback) args.push_back("--no-feedback");
   if (!options.frames) args.push_back("--no-frames");
   if (options.bench_repeats > 0) {

@@ -29,6 +29,10 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
         if (e.is_regular_file() && (e.path().extension() == ".scn" || e.path().extension() == ".c" ||
                                     e.path().extension() == ".trace"))
           found.push_back(e.path());
+      // Only the folder itself: a folder of folders (`conform scenes`) names none, and says so.
+      if (found.empty())
+        throw std::runtime_error(p + ": no .scn, .c or .trace file in this folder (subfolders are not searched: "
+                                     "name them)");
       std::sort(found.begin(), found.end());
       out.insert(out.end(), found.begin(), found.end());
     } else if (std::filesystem::is_regular_file(path)) {

@@ -1,6 +1,10 @@
 // The runner's CI outputs: shards and JUnit XML, on hand-made results (no OSMesa).
 #include <catch2/catch.hpp>
 
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
 #include <set>
 #include <sstream>
 
@@ -134,4 +138,22 @@ TEST_CASE("report names: files of one name apart, programs and traces apart", "[
   // Folder names still equal after the character rule get a number.
   const fc::ReportNames k = fc::report_names({"a b.scn", "a_b.scn"});
   CHECK(k.folders == std::vector<std::string>{"a_b", "a_b-2"});
+}
+
+TEST_CASE("a selection with no scene is an error that says where it looked", "[conformance][runner]") {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::temp_directory_path() / ("fl_runner_empty_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "sub");
+  fs::create_directories(dir / "x.scn");  // a folder named like a scene
+  { std::ofstream(dir / "sub" / "a.scn") << "glutInitWindowSize(8, 8);\n"; }
+  // Folders are not searched below themselves: a folder of folders names no scene.
+  CHECK_THROWS_WITH(fl::conformance::collect_scenes({dir.string()}),
+                    Catch::Contains(dir.string() + ": no .scn, .c or .trace file in this folder"));
+  CHECK_THROWS_WITH(fl::conformance::collect_scenes({(dir / "x.scn").string()}),
+                    Catch::Contains("subfolders are not searched"));
+  CHECK(fl::conformance::collect_scenes({(dir / "sub").string()}).size() == 1);
+  CHECK_THROWS_WITH(fl::conformance::collect_scenes({(dir / "missing").string()}),
+                    Catch::Contains("no such scene file or folder"));
+  fs::remove_all(dir);
 }

@@ -883,19 +883,26 @@ Scene parse_scene(std::string_view text, const std::string& path) {
 
 Scene load_scene(const std::filesystem::path& path) {
   const auto file = std::make_shared<const std::string>(path.string());
+  const std::size_t limit = detail::ParseLimits{}.max_file_bytes;
+  const auto too_large = [&](const std::string& size) {
+    return ParseError(SourceLocation{file, 0, 0},
+                      "file is larger than the limit of " + detail::size_text(limit) + " (" + size + ")");
+  };
   std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ParseError(SourceLocation{file, 0, 0}, "is a folder, not a scene file");
   const auto size = std::filesystem::file_size(path, ec);
-  if (ec) throw ParseError(SourceLocation{file, 0, 0}, "cannot read the file: " + ec.message());
-  if (size > detail::ParseLimits{}.max_file_bytes)
-    throw ParseError(SourceLocation{file, 0, 0}, "file is larger than the limit of " +
-                                                     detail::size_text(detail::ParseLimits{}.max_file_bytes) + " (" +
-                                                     std::to_string(size) + " bytes)");
+  if (!ec && size > limit) throw too_large(std::to_string(size) + " bytes");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ParseError(SourceLocation{file, 0, 0}, "cannot open the file");
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), static_cast<std::streamsize>(size));
-  if (in.gcount() != static_cast<std::streamsize>(size))
-    throw ParseError(SourceLocation{file, 0, 0}, "cannot read the file");
+  // Read to the end whatever the size says (a file in /proc says 0, a pipe has none), never
+  // past the limit.
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > limit) throw too_large("more than " + std::to_string(limit) + " bytes read");
+  }
+  if (in.bad()) throw ParseError(SourceLocation{file, 0, 0}, "cannot read the file");
   return parse_scene(text, path.string());
 }
 

@@ -1452,3 +1452,9 @@ TEST_CASE("what a scene expands to is counted as it is parsed: shapes, calls and
   for (int i = 0; i < 10000; ++i) calls += "glEnd();\n";
   CHECK_THROWS_WITH(fl::scenes::detail::parse_scene(calls, "t.scn", small), Catch::Contains("its calls"));
 }
+
+TEST_CASE("a scene file is read to its end whatever its size says", "[scenes][parser][limits]") {
+  // /proc files say 0 bytes and have content; it is read (and here refused as no scene).
+  CHECK_THROWS_WITH(fl::scenes::load_scene("/proc/self/status"), Catch::Contains("/proc/self/status:1:1:"));
+  CHECK_THROWS_WITH(fl::scenes::load_scene("/tmp"), Catch::Contains("is a folder, not a scene file"));
+}
