@@ -2,6 +2,7 @@
 #include "fixedlight/conformance/compare.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -271,6 +272,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   c.calls = scene.calls.size();
   c.frames = scene.frame_ends.size();
   c.reference_status = ref.status;
+  c.reference_env = reference_environment(options.driver);
   c.renderer = ref.renderer;
   c.version = ref.version;
   c.reference_seconds = ref.seconds;
@@ -922,8 +924,13 @@ nlohmann::json stats_json(const VertexDiff& d) {
 void print_comparison(std::ostream& os, const SceneComparison& c) {
   os << fmt::format("scene: {} ({}x{}, {} call{}, {} frame{})\n", c.scene, c.width, c.height, c.calls,
                     c.calls == 1 ? "" : "s", c.frames, c.frames == 1 ? "" : "s");
-  if (!c.renderer.empty())
+  if (!c.renderer.empty()) {
     os << fmt::format("reference: {} | {} (driver {})\n", c.renderer, c.version, driver_name(c.driver));
+    os << fmt::format("reference environment: {}", fmt::join(c.reference_env.set, " "));
+    if (!c.reference_env.removed.empty())
+      os << fmt::format("; inherited and not passed on: {}", fmt::join(c.reference_env.removed, ", "));
+    os << "\n";
+  }
   if (c.verdict == Verdict::Error && c.reference_status != ReferenceRun::Status::Ok && c.renderer.empty()) {
     os << fmt::format("result: {}: {}\n", verdict_name(c.verdict), c.reason);
     return;
@@ -1012,6 +1019,7 @@ nlohmann::json comparison_json(const SceneComparison& c) {
   j["frames"] = c.frames;
   j["driver"] = driver_name(c.driver);
   j["renderer"] = c.renderer;
+  j["reference_environment"] = {{"set", c.reference_env.set}, {"removed", c.reference_env.removed}};
   j["version"] = c.version;
   j["reference_seconds"] = c.reference_seconds;
   j["engine_seconds"] = c.engine_seconds;

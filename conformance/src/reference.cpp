@@ -54,20 +54,40 @@ std::vector<std::string> child_environment(Driver driver) {
   std::vector<std::string> env;
   for (char** e = environ; *e; ++e) {
     const std::string v = *e;
-    if (v.rfind("GALLIUM_DRIVER=", 0) == 0 || v.rfind("DRAW_USE_LLVM=", 0) == 0) continue;
-    env.push_back(v);
+    if (!reference_setting(v)) env.push_back(v);
   }
-  if (driver == Driver::Softpipe) {
-    // softpipe's LLVM draw path crashes in feedback on this Mesa; tgsi_exec is the target anyway.
-    env.push_back("GALLIUM_DRIVER=softpipe");
-    env.push_back("DRAW_USE_LLVM=0");
-  } else {
-    env.push_back("GALLIUM_DRIVER=llvmpipe");
-  }
+  const std::vector<std::string> set = reference_environment(driver).set;
+  env.insert(env.end(), set.begin(), set.end());
   return env;
 }
 
 }  // namespace
+
+bool reference_setting(std::string_view variable) {
+  // Mesa's and its drivers' settings: GALLIUM_NOOP=1 or MESA_EXTENSION_OVERRIDE would change the
+  // reference, and the engine would get the blame.
+  for (std::string_view prefix : {"GALLIUM_", "MESA_", "LP_", "LIBGL_", "DRAW_", "GALLIVM_", "SOFTPIPE_", "TGSI_",
+                                  "NIR_", "ST_DEBUG", "OSMESA_"})
+    if (variable.starts_with(prefix)) return true;
+  return false;
+}
+
+ReferenceEnvironment reference_environment(Driver driver) {
+  ReferenceEnvironment r;
+  if (driver == Driver::Softpipe) {
+    // softpipe's LLVM draw path crashes in feedback on this Mesa; tgsi_exec is the target anyway.
+    r.set = {"GALLIUM_DRIVER=softpipe", "DRAW_USE_LLVM=0"};
+  } else {
+    r.set = {"GALLIUM_DRIVER=llvmpipe"};
+  }
+  for (char** e = environ; *e; ++e) {
+    const std::string v = *e;
+    if (!reference_setting(v)) continue;
+    if (std::find(r.set.begin(), r.set.end(), v) == r.set.end()) r.removed.push_back(v.substr(0, v.find('=')));
+  }
+  std::sort(r.removed.begin(), r.removed.end());
+  return r;
+}
 
 std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>& b, std::string* error) {
   std::vector<raster::FeedbackItem<float>> items;

@@ -205,3 +205,20 @@ TEST_CASE("compare's exit code tells a reference fault (3) from bad input (2) an
   CHECK(exit_code(exe + " stress --cases 1 --seed -1") == 2);
   CHECK(exit_code(exe + " stress --cases 1 --seed 18446744073709551616") == 2);
 }
+
+TEST_CASE("Mesa's settings inherited by the parent do not reach the reference, and the run says so",
+          "[conformance][fault]") {
+  // GALLIUM_NOOP=1 made the reference draw nothing, and the engine got the verdict "fail".
+  setenv("GALLIUM_NOOP", "1", 1);
+  setenv("MESA_EXTENSION_OVERRIDE", "-GL_ARB_color_buffer_float", 1);
+  fc::CompareOptions options;
+  const fc::SceneComparison c = fc::compare_scene(kScene, options);
+  unsetenv("GALLIUM_NOOP");
+  unsetenv("MESA_EXTENSION_OVERRIDE");
+  INFO(c.reason);
+  CHECK(c.verdict == fc::Verdict::Pass);
+  CHECK(c.reference_env.removed == std::vector<std::string>{"GALLIUM_NOOP", "MESA_EXTENSION_OVERRIDE"});
+  CHECK(c.reference_env.set == std::vector<std::string>{"GALLIUM_DRIVER=llvmpipe"});
+  CHECK(fc::reference_setting("LP_NUM_THREADS=1"));
+  CHECK_FALSE(fc::reference_setting("FIXEDLIGHT_JOBS=2"));
+}

@@ -62,6 +62,7 @@ struct SceneComparison {
   std::size_t calls = 0, frames = 0;
   Driver driver = Driver::Llvmpipe;
   ReferenceRun::Status reference_status = ReferenceRun::Status::Failed;
+  ReferenceEnvironment reference_env;  // what the reference child ran under
   std::string renderer, version;
   double reference_seconds = 0.0, engine_seconds = 0.0;
   VertexDiff float_diff, spec_diff;

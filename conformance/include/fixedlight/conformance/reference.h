@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fixedlight/conformance/tolerance.h"
@@ -82,6 +83,16 @@ class ReferenceServer {
   int socket_ = -1;  // our end of the child's stdin and stdout
   uint64_t started_ = 0, scenes_ = 0, served_by_child_ = 0;
 };
+
+// The environment the reference child runs under: every variable of Mesa and its drivers the
+// parent inherited (GALLIUM_*, MESA_*, LP_*, LIBGL_*, DRAW_*, ...) removed, and the driver's own
+// set. Recorded with every comparison.
+struct ReferenceEnvironment {
+  std::vector<std::string> set;      // NAME=VALUE, what fixedlight sets for the driver
+  std::vector<std::string> removed;  // NAME, inherited settings the child does not see
+};
+ReferenceEnvironment reference_environment(Driver driver);
+bool reference_setting(std::string_view variable);  // NAME=VALUE: one of Mesa's, scrubbed
 
 // Parses a GL_3D_COLOR feedback buffer into items (markers, points, lines, polygons).
 std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>& buffer,
