@@ -511,7 +511,13 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                               modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty();
       return t;
     }
-    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) return t;
+    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) {
+      // Against llvmpipe its program's arithmetic judges the sums, as for the comparison itself
+      // (random seed 4902: an amplified power's sums of 1.8e4 beside the defect's).
+      if (!compare_pixels) return t;
+      if (!lq) lq = run_engine<Arithmetic::Float>(scene, lo_with);
+      if (!diff_color_sums(options.driver, lq->draws, ref.color_sums).pass()) return t;
+    }
     if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return t;
     if (!compare_pixels) {
       t.explains = true;

@@ -436,3 +436,13 @@ TEST_CASE("four defects on one scene are named together: the closest triple and 
   CHECK(s.third_defect != nullptr);
   CHECK(s.fourth_defect == nullptr);
 }
+
+TEST_CASE("against llvmpipe a variation's trial judges colour sums by llvmpipe's arithmetic", "[conformance][defects]") {
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    const fc::SceneComparison c = compare_corpus("shininess_zero_sums_amplified_pow.scn", driver);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    CHECK(c.defect->id == "shininess-zero-lit-exponent");
+  }
+}
