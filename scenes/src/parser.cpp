@@ -30,6 +30,7 @@
 #include "fixedlight/scenes/parser.h"
 
 #include <array>
+#include <cerrno>
 #include <cstring>
 #include <fstream>
 #include <optional>
@@ -889,11 +890,13 @@ Scene load_scene(const std::filesystem::path& path) {
                       "file is larger than the limit of " + detail::size_text(limit) + " (" + size + ")");
   };
   std::error_code ec;
-  if (std::filesystem::is_directory(path, ec)) throw ParseError(SourceLocation{file, 0, 0}, "is a folder, not a scene file");
+  const auto st = std::filesystem::status(path, ec);
+  if (ec) throw ParseError(SourceLocation{file, 0, 0}, "cannot read the file: " + ec.message());
+  if (std::filesystem::is_directory(st)) throw ParseError(SourceLocation{file, 0, 0}, "is a folder, not a scene file");
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > limit) throw too_large(std::to_string(size) + " bytes");
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw ParseError(SourceLocation{file, 0, 0}, "cannot open the file");
+  if (!in) throw ParseError(SourceLocation{file, 0, 0}, std::string("cannot read the file: ") + std::strerror(errno));
   // Read to the end whatever the size says (a file in /proc says 0, a pipe has none), never
   // past the limit.
   std::string text;
