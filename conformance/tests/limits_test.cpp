@@ -2,9 +2,15 @@
 // window too large for the memory available is refused before allocating.
 #include <GL/gl.h>
 #include <sys/mman.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <catch2/catch.hpp>
 
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <string>
 
 #include "fixedlight/conformance/engine_backend.h"
@@ -73,4 +79,23 @@ TEST_CASE("a window whose framebuffer would not fit in memory is refused before 
   }
   CHECK_THROWS_WITH(fc::run_engine<Arithmetic::Float>(scene, {}),
                     Catch::StartsWith("huge.scn: the 16384x16384 window needs") && Catch::Contains("MiB of memory available"));
+}
+
+TEST_CASE("out of memory while parsing is said in words, exit 2, never as std::bad_alloc", "[conformance][limits]") {
+  // A 512 MiB array (within the parser's limits) under a 400 MB address-space limit.
+  const std::string dir = std::filesystem::temp_directory_path() / ("fl_oom_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir + "/big.scn") << "glutInitWindowSize(8, 8);\nGLdouble a[67108864] = {0};\nglutSolidSphere(1, 8, 8);\n"; }
+  const std::string cmd = "ulimit -v 400000; " + std::string(FL_FIXEDLIGHT_EXE) + " render " + dir + "/big.scn -o " + dir +
+                          "/out.png 2> " + dir + "/err.txt";
+  const int status = std::system(("sh -c '" + cmd + "'").c_str());
+  std::ifstream in(dir + "/err.txt");
+  const std::string err((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  INFO(err);
+  CHECK(WIFEXITED(status));
+  CHECK(WEXITSTATUS(status) == 2);
+  CHECK(err.find("out of memory") != std::string::npos);
+  CHECK(err.find("bad_alloc") == std::string::npos);
+  CHECK_FALSE(std::filesystem::exists(dir + "/out.png"));
+  std::filesystem::remove_all(dir);
 }
