@@ -157,7 +157,13 @@ pid_t spawn_child(const std::vector<std::string>& args_after_exe, Driver driver,
   for (auto& e : env) envp.push_back(e.data());
   envp.push_back(nullptr);
   pid_t pid = 0;
-  const int rc = posix_spawn(&pid, exe.c_str(), fa, nullptr, argv.data(), envp.data());
+  // A process group of its own: a time-out kills the child and anything it started.
+  posix_spawnattr_t attr;
+  posix_spawnattr_init(&attr);
+  posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+  posix_spawnattr_setpgroup(&attr, 0);
+  const int rc = posix_spawn(&pid, exe.c_str(), fa, &attr, argv.data(), envp.data());
+  posix_spawnattr_destroy(&attr);
   if (rc != 0) {
     *message = "cannot start the reference executable " + exe + ": " + std::strerror(rc);
     return -1;
@@ -207,6 +213,22 @@ bool report_abnormal_end(bool timed_out, int status, double time_limit_seconds, 
   return false;
 }
 
+// The most a child's result may hold (frames of the largest window a scene may have, its
+// feedback and sums): a child that floods its output is stopped there.
+constexpr std::size_t kMaxResultBytes = std::size_t{2} << 30;
+
+// Waits for `pid` to end until `deadline`; false if it still runs then.
+bool wait_until(pid_t pid, std::chrono::steady_clock::time_point deadline, int* status) {
+  for (int pause_us = 100;;) {
+    const pid_t r = waitpid(pid, status, WNOHANG);
+    if (r == pid) return true;
+    if (r < 0 && errno != EINTR) return true;  // not our child any more: nothing to wait for
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    usleep(static_cast<useconds_t>(pause_us));
+    pause_us = std::min(pause_us * 2, 20000);
+  }
+}
+
 // The child's result (the wire format of reference_child.cpp) into `run`; `status` is the
 // child's wait status, for the message of a result that does not parse (-1 when it still runs).
 void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run) {
@@ -234,6 +256,14 @@ void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run)
       f.height = r.pod<int32_t>();
       f.rgba = r.vec<uint8_t>();
       f.depth = r.vec<uint32_t>();
+      // Every size the child reports is checked before anything reads by it (a 64x64 frame with
+      // 4 colour bytes was read past its end).
+      const bool size_ok = f.width > 0 && f.height > 0 && f.width <= 16384 && f.height <= 16384;
+      const std::size_t pixels = size_ok ? std::size_t(f.width) * std::size_t(f.height) : 0;
+      if (!size_ok || f.rgba.size() != pixels * 4 || (!f.depth.empty() && f.depth.size() != pixels))
+        throw std::runtime_error("frame " + std::to_string(k) + " is " + std::to_string(f.width) + "x" +
+                                 std::to_string(f.height) + " with " + std::to_string(f.rgba.size()) +
+                                 " colour bytes and " + std::to_string(f.depth.size()) + " depth values");
       run.frames.push_back(std::move(f));
     }
     const std::vector<float> sums = r.vec<float>();
@@ -242,6 +272,9 @@ void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run)
     run.frame_seconds = r.vec<double>();
   } catch (const std::exception& e) {
     run.status = ReferenceRun::Status::Failed;
+    run.feedback.clear();  // nothing of a result that does not add up is used
+    run.frames.clear();
+    run.color_sums.clear();
     run.message = std::string("reading the reference result: ") + e.what() +
                   (status >= 0 && WIFEXITED(status) ? " (exit code " + std::to_string(WEXITSTATUS(status)) + ")" : "");
   }
@@ -284,11 +317,26 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
 
   std::vector<char> bytes;
   const auto deadline = deadline_after(start, options.time_limit_seconds);
-  const bool timed_out = read_until(out[0], deadline, SIZE_MAX, bytes) == ReadEnd::TimedOut;
+  const ReadEnd end = read_until(out[0], deadline, kMaxResultBytes, bytes);
+  bool timed_out = end == ReadEnd::TimedOut;
   close(out[0]);
-  if (timed_out) kill(pid, SIGKILL);
+  if (end == ReadEnd::Complete) {  // the limit reached: a child that floods its output
+    kill(-pid, SIGKILL);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    run.status = ReferenceRun::Status::Failed;
+    run.message = "the reference wrote more than 2 GiB, more than any scene's result holds";
+    return run;
+  }
+  // A child that closed its output can still hang: its end is waited for until the same
+  // deadline, then its whole process group is killed.
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  if (!timed_out) timed_out = !wait_until(pid, deadline, &status);
+  if (timed_out) {
+    kill(-pid, SIGKILL);
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
   }
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report_abnormal_end(timed_out, status, options.time_limit_seconds, run)) return run;
@@ -329,10 +377,14 @@ bool ReferenceServer::start(std::string* message) {
 void ReferenceServer::stop(bool kill_it, int* status) {
   *status = -1;
   if (pid_ < 0) return;
-  if (kill_it) kill(pid_, SIGKILL);
+  if (kill_it) kill(-pid_, SIGKILL);
   close(socket_);  // end of the requests: a serving child exits
   socket_ = -1;
-  while (waitpid(pid_, status, 0) < 0 && errno == EINTR) {
+  // One that does not within a few seconds is killed with its process group.
+  if (!wait_until(pid_, std::chrono::steady_clock::now() + std::chrono::seconds(5), status)) {
+    kill(-pid_, SIGKILL);
+    while (waitpid(pid_, status, 0) < 0 && errno == EINTR) {
+    }
   }
   pid_ = -1;
 }
@@ -374,6 +426,12 @@ ReferenceRun ReferenceServer::run(const std::filesystem::path& scene_file, const
   if (end == ReadEnd::Complete) {
     uint64_t length = 0;
     std::memcpy(&length, head.data(), sizeof length);
+    if (length > kMaxResultBytes) {  // a length no scene's result has: the child is not trusted
+      stop(true, &status);
+      run.status = ReferenceRun::Status::Failed;
+      run.message = "the reference child announced " + std::to_string(length) + " bytes, more than any scene's result holds";
+      return run;
+    }
     bytes.reserve(std::min<uint64_t>(length, uint64_t(1) << 24));  // grows as it comes
     end = read_until(socket_, deadline, length, bytes);
   }

@@ -222,3 +222,50 @@ TEST_CASE("Mesa's settings inherited by the parent do not reach the reference, a
   CHECK(fc::reference_setting("LP_NUM_THREADS=1"));
   CHECK_FALSE(fc::reference_setting("FIXEDLIGHT_JOBS=2"));
 }
+
+TEST_CASE("a reference that closes its output and hangs, or leaves children behind, is stopped at the time limit",
+          "[conformance][fault]") {
+  // It closed stdout, then slept: the parent waited for it for ever after the end of its output.
+  FakeReference hang("exec >&-\nsleep 30 &\nsleep 30");
+  fc::ReferenceOptions o;
+  o.time_limit_seconds = 1.0;
+  const auto t0 = std::chrono::steady_clock::now();
+  const fc::ReferenceRun run = fc::run_reference(kScene, o);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  CHECK(run.status == fc::ReferenceRun::Status::TimedOut);
+  CHECK(seconds < 10.0);  // not the 30 s of its sleep (a bound, not a timing measurement)
+  // Its children went with it: the whole process group is killed.
+  CHECK(std::system("pgrep -f '^sleep 30$' > /dev/null") != 0);
+}
+
+TEST_CASE("a reference result whose sizes do not add up is refused before it is read", "[conformance][fault]") {
+  // A well-formed header and a 64x64 frame with 4 colour bytes: read past its end before.
+  const fs::path crafted = fs::temp_directory_path() / ("fl-crafted-" + std::to_string(getpid()) + ".bin");
+  {
+    std::ofstream out(crafted, std::ios::binary);
+    const auto u32 = [&](uint32_t v) { out.write(reinterpret_cast<const char*>(&v), 4); };
+    const auto u64 = [&](uint64_t v) { out.write(reinterpret_cast<const char*>(&v), 8); };
+    const auto str = [&](const std::string& s) { u64(s.size()); out.write(s.data(), static_cast<std::streamsize>(s.size())); };
+    u32(0x46524546);  // the result's magic
+    u32(0);           // Ok
+    str("");
+    str("crafted");
+    str("1.0");
+    u64(0);           // no GL errors
+    u64(0);           // no feedback
+    u32(1);           // one frame
+    u32(64);
+    u32(64);
+    u64(4);           // 4 colour bytes for 64 x 64 pixels
+    u32(0xffffffff);
+    u64(0);           // no depth
+    u64(0);           // no sums
+    u64(0);           // no frame times
+  }
+  FakeReference liar("cat " + crafted.string());
+  const fc::ReferenceRun run = fc::run_reference(kScene, {});
+  fs::remove(crafted);
+  CHECK(run.status == fc::ReferenceRun::Status::Failed);
+  CHECK_THAT(run.message, Catch::Contains("frame 0 is 64x64 with 4 colour bytes"));
+  CHECK(run.frames.empty());
+}
