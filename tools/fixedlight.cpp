@@ -298,7 +298,18 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   }
   fc::RunnerOptions o;
   o.time_limit_seconds = time_limit;
-  o.report_dir = report;
+  // The report is written aside and swapped in whole at the end; a folder another run holds is
+  // refused.
+  std::optional<fc::ReportFolder> report_folder;
+  if (!report.empty()) {
+    try {
+      report_folder.emplace(report);
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight conform: " << error_text(e) << "\n";
+      return kExitBadInput;
+    }
+    o.report_dir = report_folder->staging();
+  }
   o.jobs = out.jobs;
   if (driver == "both") o.drivers = {fc::Driver::Llvmpipe, fc::Driver::Softpipe};
   else o.drivers = {parse_driver(driver)};
@@ -326,8 +337,9 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   fc::print_summary(std::cout, s);
   for (const std::string& e : s.report_errors) std::cerr << "fixedlight conform: " << e << "\n";
   try {
-    if (!report.empty()) {
-      fc::write_report(report, s);
+    if (report_folder) {
+      fc::write_report(report_folder->staging(), s);
+      report_folder->commit();
       std::cout << "report: " << report << "\n";
     }
     if (!out.json.empty()) fc::write_file_atomically(out.json, fc::summary_json(s).dump(2) + "\n");

@@ -17,6 +17,14 @@
 #include "fixedlight/conformance/image_io.h"
 #include "markup.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+
 namespace fl::conformance {
 
 std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>& paths) {
@@ -245,6 +253,50 @@ std::string junit_xml(const RunSummary& s) {
   }
   xml += "  </testsuite>\n</testsuites>\n";
   return xml;
+}
+
+ReportFolder::ReportFolder(const std::filesystem::path& target) : target_(target) {
+  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
+  const std::string name = target.filename().string();
+  std::error_code ec;
+  std::filesystem::create_directories(parent, ec);
+  if (std::filesystem::exists(target) && !std::filesystem::is_directory(target))
+    throw std::runtime_error(target.string() + ": cannot write the report: it is a file, not a folder");
+  const std::filesystem::path lock = parent / ("." + name + ".lock");
+  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error(target.string() + ": cannot lock the report folder: " + std::strerror(errno));
+  if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw std::runtime_error(target.string() + ": another fixedlight run is writing this report folder");
+  }
+  std::string templ = (parent / ("." + name + ".new-XXXXXX")).string();
+  if (!::mkdtemp(templ.data())) {
+    const int err = errno;
+    ::close(lock_fd_);
+    lock_fd_ = -1;
+    throw std::runtime_error(target.string() + ": cannot write the report: " + std::strerror(err));
+  }
+  staging_ = templ;
+}
+
+void ReportFolder::commit() {
+  std::error_code ec;
+  if (std::filesystem::exists(target_)) {
+    // Both folders swapped in one step; the old report, now under the staging name, goes.
+    if (::renameat2(AT_FDCWD, staging_.c_str(), AT_FDCWD, target_.c_str(), RENAME_EXCHANGE) != 0)
+      throw std::runtime_error(target_.string() + ": cannot replace the report: " + std::strerror(errno));
+  } else if (::rename(staging_.c_str(), target_.c_str()) != 0) {
+    throw std::runtime_error(target_.string() + ": cannot write the report: " + std::strerror(errno));
+  }
+  committed_ = true;
+  std::filesystem::remove_all(staging_, ec);  // the old report, or nothing
+}
+
+ReportFolder::~ReportFolder() {
+  std::error_code ec;
+  if (!committed_ && !staging_.empty()) std::filesystem::remove_all(staging_, ec);
+  if (lock_fd_ >= 0) ::close(lock_fd_);
 }
 
 }  // namespace fl::conformance

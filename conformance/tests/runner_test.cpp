@@ -157,3 +157,37 @@ TEST_CASE("a selection with no scene is an error that says where it looked", "[c
                     Catch::Contains("no such scene file or folder"));
   fs::remove_all(dir);
 }
+
+TEST_CASE("a report folder is locked against other runs and swapped in whole", "[conformance][runner][report]") {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("fl_report_folder_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  fs::create_directories(base / "report");
+  { std::ofstream(base / "report" / "stale.json") << "{}"; }  // a file of an earlier run
+  {
+    fl::conformance::ReportFolder folder(base / "report");
+    // A second run on the same folder is refused while the first holds it.
+    CHECK_THROWS_WITH(fl::conformance::ReportFolder(base / "report"),
+                      Catch::Contains("another fixedlight run is writing this report folder"));
+    { std::ofstream(folder.staging() / "summary.txt") << "new"; }
+    CHECK(fs::exists(base / "report" / "stale.json"));  // the old report stays whole until the swap
+    folder.commit();
+  }
+  CHECK(fs::exists(base / "report" / "summary.txt"));
+  CHECK_FALSE(fs::exists(base / "report" / "stale.json"));
+  // Only the report and its lock file are left beside it.
+  std::size_t entries = 0;
+  for (const auto& e : fs::directory_iterator(base)) entries += e.path().filename() != ".report.lock";
+  CHECK(entries == 1);
+  // A run that does not commit leaves the old report as it was and no staging folder.
+  {
+    fl::conformance::ReportFolder abandoned(base / "report");
+    { std::ofstream(abandoned.staging() / "half.txt") << "x"; }
+  }
+  CHECK(fs::exists(base / "report" / "summary.txt"));
+  CHECK_FALSE(fs::exists(base / "report" / "half.txt"));
+  entries = 0;
+  for (const auto& e : fs::directory_iterator(base)) entries += e.path().filename() != ".report.lock";
+  CHECK(entries == 1);
+  fs::remove_all(base);
+}

@@ -57,6 +57,26 @@ void print_summary(std::ostream& os, const RunSummary& s);
 // Writes index.html (html_report), summary.txt, summary.json and one JSON per scene and driver
 // into the folder.
 void write_report(const std::filesystem::path& dir, const RunSummary& s);
+
+// A report folder a run writes: locked against other runs (a lock file .NAME.lock beside it), the
+// new report written into a fresh folder beside it (staging()), and swapped in whole by commit()
+// (renameat2 RENAME_EXCHANGE), so that a reader never sees two runs' results mixed and no stale
+// file of an earlier run stays. Without commit() the staging folder is removed. Throws
+// std::runtime_error naming the folder when another run holds it.
+class ReportFolder {
+ public:
+  explicit ReportFolder(const std::filesystem::path& target);
+  ~ReportFolder();
+  ReportFolder(const ReportFolder&) = delete;
+  ReportFolder& operator=(const ReportFolder&) = delete;
+  const std::filesystem::path& staging() const { return staging_; }
+  void commit();
+
+ private:
+  std::filesystem::path target_, staging_;
+  int lock_fd_ = -1;
+  bool committed_ = false;
+};
 // The report's static HTML page: no script or style from outside, pictures by relative path from
 // the report folder `dir` (those of run_scenes's comparisons, scenes/<scene>.<driver>/).
 std::string html_report(const RunSummary& s, const std::filesystem::path& dir);
