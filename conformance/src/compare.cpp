@@ -454,6 +454,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     bool explains = false;
     bool structure_ok = false;
     uint64_t vertices_outside = 0;
+    uint64_t sums_outside = UINT64_MAX;  // colour sums outside tolerance, where the vertices pass
     double colour_difference = 0.0;  // summed over every compared vertex and channel
     // Every vertex still outside has two-sided-back-material-x-only's signature, and the GL
     // errors match: this variation's defect and that one together explain the difference.
@@ -468,6 +469,12 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // tolerance or, as many, a smaller colour difference.
   const auto nearer = [](const VariationTrial& t, uint64_t outside, double difference) {
     return t.vertices_outside < outside || (t.vertices_outside == outside && t.colour_difference < difference);
+  };
+  // The comparison's own colour sums outside tolerance (none where llvmpipe's arithmetic matched
+  // them), for a trial that mends the sums where the vertices already matched (random seed 4637).
+  const uint64_t base_sums = c.sums_from_llvmpipe_program ? 0 : c.float_sums.out_of_tolerance;
+  const auto mends_sums = [&](const VariationTrial& t) {
+    return t.vertices_outside == 0 && c.float_diff.pass() && t.sums_outside < base_sums;
   };
   // two-sided-back-material-x-only in pixels alone: every differing pixel's red right and its
   // coverage the same, in a scene with such a draw (feedback and the colour sums carry no wrong
@@ -511,12 +518,16 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                               modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty();
       return t;
     }
-    if (!ref.color_sums.empty() && !diff_color_sums(options.driver, quirk.draws, ref.color_sums).pass()) {
+    t.sums_outside = 0;
+    if (!ref.color_sums.empty()) {
+      t.sums_outside = diff_color_sums(options.driver, quirk.draws, ref.color_sums).out_of_tolerance;
       // Against llvmpipe its program's arithmetic judges the sums, as for the comparison itself
       // (random seed 4902: an amplified power's sums of 1.8e4 beside the defect's).
-      if (!compare_pixels) return t;
-      if (!lq) lq = run_engine<Arithmetic::Float>(scene, lo_with);
-      if (!diff_color_sums(options.driver, lq->draws, ref.color_sums).pass()) return t;
+      if (t.sums_outside && compare_pixels) {
+        if (!lq) lq = run_engine<Arithmetic::Float>(scene, lo_with);
+        t.sums_outside = std::min(t.sums_outside, diff_color_sums(options.driver, lq->draws, ref.color_sums).out_of_tolerance);
+      }
+      if (t.sums_outside) return t;
     }
     if (!modelled_only(scene, diff_errors(quirk.log.errors, ref.errors)).empty()) return t;
     if (!compare_pixels) {
@@ -566,7 +577,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       // A variation that mends the feedback's structure (the same tokens in the same order)
       // comes closer whatever its colours.
       const bool closer = (!c.float_diff.structure_ok && t.structure_ok) ||
-                          nearer(t, c.float_diff.out_of_tolerance, base_difference);
+                          nearer(t, c.float_diff.out_of_tolerance, base_difference) || mends_sums(t);
       (t.structure_ok && closer ? helping : others).emplace_back(&d, v->bit);
       // The one leaving the fewest vertices to the signature, the first of equals.
       if (t.rest_is_back_x_only && closer && !base_is_back_x_only &&
@@ -612,7 +623,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
               t.structure_ok && (!have_best || nearer(t, best.vertices_outside, best.colour_difference));
           if (closer) best = t, best_i = i, best_j = j, have_best = true;
           if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature &&
-              nearer(t, c.float_diff.out_of_tolerance, base_difference))
+              (nearer(t, c.float_diff.out_of_tolerance, base_difference) || mends_sums(t)))
             pair_with_signature = {i, j};
         }
     if (pair_with_signature) {

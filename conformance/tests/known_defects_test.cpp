@@ -446,3 +446,15 @@ TEST_CASE("against llvmpipe a variation's trial judges colour sums by llvmpipe's
     CHECK(c.defect->id == "shininess-zero-lit-exponent");
   }
 }
+
+TEST_CASE("a variation that mends only the colour sums, the signature left in the pixels, names both", "[conformance][defects]") {
+  const fc::SceneComparison c = compare_corpus("two_sided_back_specular_sums_shininess_zero.scn", fc::Driver::Llvmpipe);
+  INFO(c.reason);
+  CHECK(c.verdict == fc::Verdict::KnownDefect);
+  REQUIRE(c.defect != nullptr);
+  CHECK(c.defect->id == "shininess-zero-lit-exponent");
+  REQUIRE(c.second_defect != nullptr);
+  CHECK(c.second_defect->id == "two-sided-back-material-x-only");
+  CHECK(c.second_by_signature);
+  CHECK(c.third_defect == nullptr);  // no variation that changes nothing is named with them
+}
