@@ -579,8 +579,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       const bool closer = (!c.float_diff.structure_ok && t.structure_ok) ||
                           nearer(t, c.float_diff.out_of_tolerance, base_difference) || mends_sums(t);
       (t.structure_ok && closer ? helping : others).emplace_back(&d, v->bit);
-      // The one leaving the fewest vertices to the signature, the first of equals.
-      if (t.rest_is_back_x_only && closer && !base_is_back_x_only &&
+      // From not the signature to exactly the signature: the variation explains everything but
+      // the signature's channels, even where it moves those further (random seed 2875: shininess
+      // 0 under an attenuated light mends red, and green and blue, the stale channels, move). The
+      // one leaving the fewest vertices to the signature, the first of equals.
+      if (t.rest_is_back_x_only && !base_is_back_x_only &&
           (!with_signature || t.vertices_outside < with_signature_outside)) {
         with_signature = &d;
         with_signature_outside = t.vertices_outside;
@@ -622,8 +625,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
           const bool closer =
               t.structure_ok && (!have_best || nearer(t, best.vertices_outside, best.colour_difference));
           if (closer) best = t, best_i = i, best_j = j, have_best = true;
-          if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature &&
-              (nearer(t, c.float_diff.out_of_tolerance, base_difference) || mends_sums(t)))
+          // (No single variation left the signature, or it would be named above: a pair that
+          // does needs both, as under a projective modelview.)
+          if (t.rest_is_back_x_only && !base_is_back_x_only && !pair_with_signature)
             pair_with_signature = {i, j};
         }
     if (pair_with_signature) {

@@ -458,3 +458,17 @@ TEST_CASE("a variation that mends only the colour sums, the signature left in th
   CHECK(c.second_by_signature);
   CHECK(c.third_defect == nullptr);  // no variation that changes nothing is named with them
 }
+
+TEST_CASE("a variation that leaves exactly the signature is named with it, though it moves the stale channels further",
+          "[conformance][defects]") {
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
+    const fc::SceneComparison c = compare_corpus("two_sided_back_specular_attenuated_shininess_zero.scn", driver);
+    INFO(c.reason);
+    CHECK(c.verdict == fc::Verdict::KnownDefect);
+    REQUIRE(c.defect != nullptr);
+    CHECK(c.defect->id == "shininess-zero-lit-exponent");
+    REQUIRE(c.second_defect != nullptr);
+    CHECK(c.second_defect->id == "two-sided-back-material-x-only");
+    CHECK(c.second_by_signature);
+  }
+}
