@@ -38,6 +38,7 @@ struct Temporaries {
 Temporaries g_temporaries;
 std::mutex g_temporaries_mutex;  // taking and releasing slots (not in the handler)
 std::once_flag g_handlers_installed;
+mode_t g_umask = 022;  // read once with the handlers: umask() is process-wide, threads write outputs
 struct sigaction g_previous[3];
 constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
 
@@ -50,6 +51,8 @@ void remove_temporaries_and_reraise(int sig) {
 }
 
 void install_handlers() {
+  g_umask = ::umask(0);
+  ::umask(g_umask);
   for (int k = 0; k < 3; ++k) {
     struct sigaction current {};
     ::sigaction(kSignals[k], nullptr, &current);
@@ -98,18 +101,16 @@ class Temporary {
 
   int fd() const { return fd_; }
   // Gives the file the permissions a new file would have (mkstemp makes it 0600).
-  void set_default_mode() {
-    const mode_t mask = ::umask(0);
-    ::umask(mask);
-    ::fchmod(fd_, 0666 & ~mask);
-  }
+  void set_default_mode() { ::fchmod(fd_, 0666 & ~g_umask); }
   void commit(const std::filesystem::path& target) {
-    if (::fsync(fd_) != 0 || ::close(fd_) != 0) {
-      fd_ = -1;
-      const int err = errno;
-      throw std::runtime_error(target.string() + ": cannot write: " + std::strerror(err));
-    }
+    // Closed whether or not fsync succeeds (the descriptor is not left open on an error).
+    const bool synced = ::fsync(fd_) == 0;
+    const int sync_err = errno;
+    const bool closed = ::close(fd_) == 0;
+    const int close_err = errno;
     fd_ = -1;
+    if (!synced || !closed)
+      throw std::runtime_error(target.string() + ": cannot write: " + std::strerror(synced ? close_err : sync_err));
     if (::rename(path_.c_str(), target.c_str()) != 0) {
       const int err = errno;
       throw std::runtime_error(target.string() + ": cannot write: " + std::strerror(err));
