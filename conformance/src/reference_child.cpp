@@ -464,7 +464,12 @@ struct Context {
     ok = OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, s.window_width, s.window_height);
   }
   ~Context() {
-    if (ctx) OSMesaDestroyContext(ctx);
+    if (!ctx) return;
+    // Mesa 22.3's OSMesaDestroyContext crashes (SIGSEGV) while vbo still holds vertices a
+    // finished glBegin/glEnd stored, which a scene leaves there when its last frame ended inside
+    // glBegin/glEnd (that glFinish failed). Flushed first; inside glBegin/glEnd it is a no-op.
+    glFinish();
+    OSMesaDestroyContext(ctx);
   }
 };
 
@@ -597,7 +602,10 @@ wire::Writer run_scene(const std::string& path, bool want_feedback, bool want_fr
       replay(scene, b, o);
       color_sums = std::move(b.sums);
     }
-    if (ctx) OSMesaDestroyContext(ctx);
+    if (ctx) {
+      glFinish();  // as ~Context: destroying with vertices vbo holds crashes
+      OSMesaDestroyContext(ctx);
+    }
   }
 
   put_header(w, ReferenceRun::Status::Ok, "");

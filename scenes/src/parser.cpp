@@ -90,6 +90,17 @@ constexpr std::string_view kWindowSystemWhy =
     "window-system calls are ignored: the window is the one glutInitWindowSize and glutInitDisplayMode describe, "
     "and a scene file runs no callbacks";
 
+// Frames that end between glBegin and glEnd (conformance/src/engine_backend.cpp end_frame).
+constexpr std::string_view kFrameInsideBeginWhy =
+    "GL 2.1 section 2.6.3 makes glFlush, glFinish and glReadPixels INVALID_OPERATION between glBegin and glEnd "
+    "(and glutSwapBuffers begins with glFlush), so such a frame cannot be read: both sides show the last frame read "
+    "before it, the open primitive is drawn after its glEnd, into a later frame, and the GL error is the next "
+    "glGetError's, after glEnd";
+constexpr std::string_view kSceneEndsInsideBeginWhy =
+    "the open primitive is never drawn, and glRenderMode cannot leave feedback mode between glBegin and glEnd "
+    "(INVALID_OPERATION, GL 2.1 section 2.6.3), so neither side reads any feedback: no vertex is compared; the last "
+    "frame shows the last frame read before it";
+
 // C's statement keywords: a scene file is straight-line calls.
 constexpr std::string_view kStatementKeywords[] = {"if", "else", "for", "while", "do", "switch", "case", "default",
                                                    "return", "break", "continue", "goto"};
@@ -192,6 +203,7 @@ class Parser final : public NameResolver {
       scene_.frame_ends.push_back(scene_.calls.size());
       tracker_.end_frame();
     }
+    if (open_begin_) notes_.add("scene ends inside glBegin/glEnd", kSceneEndsInsideBeginWhy, "glBegin", *open_begin_);
     scene_.frames = tracker_.take();
     scene_.notes = notes_.take();
     return std::move(scene_);
@@ -517,6 +529,12 @@ class Parser final : public NameResolver {
     note_unmodelled(info, c);
     tracker_.call(info, c);
     if (info.flags & kDraws) drawn_since_frame_end_ = true;
+    if (c.fn == Fn::Begin && !open_begin_ && c.args[0].integer >= 0 && c.args[0].integer <= 9 /* GL_POLYGON */)
+      open_begin_ = c.where;
+    else if (c.fn == Fn::End)
+      open_begin_.reset();
+    if (ends_frame(info) && open_begin_)
+      notes_.add("frames that end inside glBegin/glEnd", kFrameInsideBeginWhy, info.name, c.where);
     if (ends_frame(info)) {
       // glFlush or glFinish right before (a program's own glFlush before glutSwapBuffers, or a
       // single-buffered freeglut's glutSwapBuffers, which is a glFlush): the same frame.
@@ -810,6 +828,7 @@ class Parser final : public NameResolver {
   }
   bool constant_only_ = false;  // in an array size or a static initialiser: array elements are not constants
   bool drawn_since_frame_end_ = false;
+  std::optional<SourceLocation> open_begin_;  // the glBegin of the primitive open now
   std::optional<SourceLocation> first_gl_call_;
   std::string_view first_gl_call_name_;
   std::optional<SourceLocation> window_size_at_, display_mode_at_;
