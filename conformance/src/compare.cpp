@@ -718,7 +718,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // Never a silent pass: say what was not compared.
     if (const std::string nc = not_comparable_summary(c); !nc.empty()) c.reason += "; " + nc;
     if (c.spec_diff.undefined_by_gl)
-      c.reason += fmt::format("; {} vertices whose value GL leaves undefined (the direction of a zero vector) are "
+      c.reason += fmt::format("; {} vertices whose value GL leaves undefined (the direction of a zero vector, a singular modelview's normal) are "
                               "compared in the float mode only",
                               c.spec_diff.undefined_by_gl);
     if (c.spec_diff.saturated_by_reference || c.spec_sums.saturated_by_reference)
@@ -830,7 +830,7 @@ namespace {
 
 void print_diff(std::ostream& os, const char* label, const VertexDiff& d) {
   if (d.undefined_by_gl)
-    os << fmt::format("  {} vertices whose value GL leaves undefined (the direction of a zero vector) are compared in "
+    os << fmt::format("  {} vertices whose value GL leaves undefined (the direction of a zero vector, a singular modelview's normal) are compared in "
                       "the float mode only\n",
                       d.undefined_by_gl);
   if (d.z_rounding_by_reference)

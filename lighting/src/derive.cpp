@@ -93,6 +93,7 @@ constexpr VariationName kVariationNames[] = {
     {kLlvmpipeSplitIndexedLoopChords, "llvmpipe-split-indexed-loop-chords"},
     {kMesaDrawWithoutVertexArray, "mesa-draw-without-vertex-array"},
     {kMesaVboWrapSplitsPrimitive, "mesa-vbo-wrap-splits-primitive"},
+    {kMesaRotationShortAxisIgnored, "mesa-rotation-short-axis-ignored"},
 };
 }  // namespace
 

@@ -33,6 +33,10 @@ uint32_t spec_conditions(const DerivedLighting<double>& d, std::span<const Mater
   // The eye-space geometry the spec mode lights with (vertex_terms).
   const SpecVertexGeometry g = spec_vertex_geometry(d, v);
   const Vec3d& n = g.normal;
+  // A modelview whose upper 3x3 has no inverse: GL 2.1 section 2.11.3 transforms normals by that
+  // inverse, so the normal is undefined (the spec mode's normal matrix is zero then; Mesa's
+  // matrix_invert falls back to the identity).
+  if (is_zero(d.normal_rows[0]) && is_zero(d.normal_rows[1]) && is_zero(d.normal_rows[2])) c |= kUndefinedDirection;
   if (key.normalize) {
     if (is_zero(n)) {
       c |= kUndefinedDirection;
@@ -90,7 +94,7 @@ std::string describe_spec_conditions(uint32_t conditions) {
   };
   add(kUndefinedDirection,
       "GL leaves the value undefined (the direction of a zero vector: a light at the vertex, a zero normal under "
-      "GL_NORMALIZE or a zero half vector)");
+      "GL_NORMALIZE or a zero half vector; or a normal transformed by a modelview with no inverse)");
   add(kNormalOutsideFloatRange, "the normal's squared length is outside float's range (GL_NORMALIZE)");
   add(kLightDistanceOverflows, "a positional light is farther than float's range allows (|VP|^2 > FLT_MAX)");
   add(kTwoSidedPerVertexBackMaterial,

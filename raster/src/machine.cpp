@@ -388,6 +388,20 @@ GLError Machine<A>::pop_matrix() {
 template <Arithmetic A>
 GLError Machine<A>::rotate(double angle, double x, double y, double z) {
   if (in_begin_end_) return GLError::InvalidOperation;
+  // GL 2.1 section 2.11.2 rotates about the axis through (x, y, z), whatever its length. Known
+  // reference defect rotation-short-axis-ignored: Mesa's _math_matrix_rotate (m_matrix.c) leaves
+  // the matrix as it is when the axis is not a coordinate axis and sqrtf(x^2 + y^2 + z^2) is at
+  // most 1e-4; the variation follows it. Otherwise the axis is made unit length first (in
+  // double), so that the float matrix rotates about it as the spec's does.
+  const float fx = float(x), fy = float(y), fz = float(z);
+  const int zeros = (fx == 0.0f) + (fy == 0.0f) + (fz == 0.0f);
+  const double len = std::sqrt(double(fx) * fx + double(fy) * fy + double(fz) * fz);
+  if (float(angle) != 0.0f && zeros < 2 && len > 0.0 && std::sqrt(fx * fx + fy * fy + fz * fz) <= 1.0e-4f) {
+    if (variations_ & lighting::kMesaRotationShortAxisIgnored) return GLError::NoError;
+    x = fx / len;
+    y = fy / len;
+    z = fz / len;
+  }
   current_matrix().rotate(T(angle), T(x), T(y), T(z));
   return GLError::NoError;
 }

@@ -174,6 +174,10 @@ void MesaMatrix::multiply_by(const float m[16], uint32_t flags) {
 }
 
 void MesaMatrix::rotate(float angle, float x, float y, float z) {
+  // matrix.c matrix_rotate: a zero angle changes nothing, not even the flags. (Multiplying by the
+  // identity here would set MAT_FLAG_ROTATION, and a later glScalef would then be inverted as a
+  // rotation with a scale, 1.3 / 1.69 instead of 1 / 1.3: ulps off in every normal.)
+  if (angle == 0.0f) return;
   // The angle goes to radians in double and to sinf/cosf as a float (m_matrix.c).
   const float s = std::sin(static_cast<float>(angle * M_PI / 180.0));
   const float c = std::cos(static_cast<float>(angle * M_PI / 180.0));

@@ -116,6 +116,9 @@ enum Variation : uint32_t {
   // format: the vertices so far are drawn as a primitive of their own and the primitive goes on
   // from copies of some of them (conformance::VboModel, raster::Machine::wrap_primitive).
   kMesaVboWrapSplitsPrimitive = 1u << 15,
+  // Mesa's glRotate leaves the matrix as it is when the axis is not a coordinate axis and shorter
+  // than 1e-4 (m_matrix.c _math_matrix_rotate; raster::Machine::rotate).
+  kMesaRotationShortAxisIgnored = 1u << 16,
 };
 
 // The name of a single variation bit ("mesa-spot-edge-strict", ...) and back; 0 if unknown.
