@@ -360,12 +360,6 @@ std::string failure_kind(const std::string& reason) {
 bool is_begin(const std::string& l) { return l.rfind("glBegin(", 0) == 0; }
 bool is_end(const std::string& l) { return l.rfind("glEnd(", 0) == 0; }
 
-// A private folder for the candidate scenes of one run.
-std::filesystem::path work_dir() {
-  const auto dir = std::filesystem::temp_directory_path() / fmt::format("fixedlight-differential-{}", getpid());
-  std::filesystem::create_directories(dir);
-  return dir;
-}
 
 }  // namespace
 
@@ -464,20 +458,34 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
                                      const std::function<void(const DifferentialCase&)>& progress) {
   const auto t0 = std::chrono::steady_clock::now();
   DifferentialSummary summary;
-  const auto dir = work_dir();
+  // A private folder for the scene being compared (one at a time, removed after its comparison):
+  // on SIGTERM, SIGINT or SIGHUP the scene and the folder go too (after kill -9 they stay).
+  const std::filesystem::path dir = conformance::make_scratch_folder("fixedlight-random-");
+  const conformance::RemovedOnSignal dir_guard(dir, true);
+  struct RemoveAtEnd {  // however the run ends: done, or an exception
+    std::filesystem::path dir;
+    ~RemoveAtEnd() {
+      std::error_code ec;
+      std::filesystem::remove_all(dir, ec);
+    }
+  } remove_at_end{dir};
   int candidate = 0;
   // One serving reference child per driver for the whole run: every scene and every minimiser
   // candidate would otherwise start its own.
   conformance::ReferenceServer llvmpipe(conformance::Driver::Llvmpipe), softpipe(conformance::Driver::Softpipe);
   auto compare_text = [&](const std::string& text, conformance::Driver driver, const std::string& name) {
     const auto file = dir / name;
+    const conformance::RemovedOnSignal file_guard(file);
     conformance::write_file_atomically(file, text);
     conformance::CompareOptions o;
     o.driver = driver;
     o.reference_server = driver == conformance::Driver::Llvmpipe ? &llvmpipe : &softpipe;
     o.attribute = false;
     o.time_limit_seconds = options.time_limit_seconds;
-    return conformance::compare_scene(file, o);
+    conformance::SceneComparison c = conformance::compare_scene(file, o);
+    std::error_code ec;
+    std::filesystem::remove(file, ec);
+    return c;
   };
   for (uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
     const std::string text = generate_scene(seed);
@@ -536,8 +544,6 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
       summary.cases.push_back(std::move(dc));
     }
   }
-  std::error_code ec;
-  std::filesystem::remove_all(dir, ec);
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return summary;
 }

@@ -34,31 +34,41 @@ constexpr std::size_t kMaxPath = 4096;
 struct Temporaries {
   std::array<std::array<char, kMaxPath>, kMaxTemporaries> path{};
   std::array<std::atomic<bool>, kMaxTemporaries> used{};
+  std::array<bool, kMaxTemporaries> folder{};  // removed by rmdir, after every file
 };
 Temporaries g_temporaries;
 std::mutex g_temporaries_mutex;  // taking and releasing slots (not in the handler)
-std::once_flag g_handlers_installed;
+std::once_flag g_handlers_installed;  // the umask, read once
 mode_t g_umask = 022;  // read once with the handlers: umask() is process-wide, threads write outputs
 struct sigaction g_previous[3];
 constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
 
 void remove_temporaries_and_reraise(int sig) {
   for (std::size_t i = 0; i < kMaxTemporaries; ++i)
-    if (g_temporaries.used[i].load()) ::unlink(g_temporaries.path[i].data());
+    if (g_temporaries.used[i].load() && !g_temporaries.folder[i]) ::unlink(g_temporaries.path[i].data());
+  for (std::size_t i = 0; i < kMaxTemporaries; ++i)
+    if (g_temporaries.used[i].load() && g_temporaries.folder[i]) ::rmdir(g_temporaries.path[i].data());
   for (int k = 0; k < 3; ++k)
     if (kSignals[k] == sig) ::sigaction(sig, &g_previous[k], nullptr);
   ::raise(sig);
 }
 
-void install_handlers() {
+void read_umask() {
   g_umask = ::umask(0);
   ::umask(g_umask);
+}
+
+// Installs the handler for each of the signals whose action is the default now: checked at every
+// registration (under g_temporaries_mutex), not once, so that a process that reset its signals
+// (a forked child, a handler that ran with SA_RESETHAND) is covered again. A signal the process
+// ignores (nohup) or handles itself stays as it is.
+void install_handlers() {
+  std::call_once(g_handlers_installed, read_umask);
   for (int k = 0; k < 3; ++k) {
     struct sigaction current {};
     ::sigaction(kSignals[k], nullptr, &current);
-    g_previous[k] = current;
-    // A signal the process ignores (nohup) or handles itself stays as it is.
     if (current.sa_handler != SIG_DFL) continue;
+    g_previous[k] = current;
     struct sigaction sa {};
     sa.sa_handler = remove_temporaries_and_reraise;
     sigemptyset(&sa.sa_mask);
@@ -71,16 +81,17 @@ void install_handlers() {
 class Temporary {
  public:
   explicit Temporary(const std::filesystem::path& target) {
-    std::call_once(g_handlers_installed, install_handlers);
     std::filesystem::path name = target.parent_path() / ("." + target.filename().string() + ".XXXXXX");
     std::string s = name.string();
     if (s.size() + 1 > kMaxPath) throw std::runtime_error(target.string() + ": cannot write: the path is too long");
     {
       std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+      install_handlers();
       for (std::size_t i = 0; i < kMaxTemporaries && slot_ < 0; ++i)
         if (!g_temporaries.used[i].load()) slot_ = static_cast<int>(i);
       if (slot_ < 0) throw std::runtime_error(target.string() + ": cannot write: too many outputs at once");
       std::memcpy(g_temporaries.path[slot_].data(), s.c_str(), s.size() + 1);
+      g_temporaries.folder[slot_] = false;
       fd_ = ::mkstemp(g_temporaries.path[slot_].data());
       if (fd_ < 0) {
         const int err = errno;
@@ -163,7 +174,41 @@ void write_in_place(const std::filesystem::path& target, const std::string& byte
   }
 }
 
+// A registry slot for `path` (a file or, with `folder`, an empty folder), or -1 when full.
+int take_slot(const std::string& path, bool folder) {
+  if (path.size() + 1 > kMaxPath) return -1;
+  std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+  install_handlers();
+  for (std::size_t i = 0; i < kMaxTemporaries; ++i)
+    if (!g_temporaries.used[i].load()) {
+      std::memcpy(g_temporaries.path[i].data(), path.c_str(), path.size() + 1);
+      g_temporaries.folder[i] = folder;
+      g_temporaries.used[i].store(true);
+      return static_cast<int>(i);
+    }
+  return -1;
+}
+
 }  // namespace
+
+std::filesystem::path make_scratch_folder(const std::string& prefix) {
+  std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "XXXXXX")).string();
+  if (!::mkdtemp(pattern.data())) {
+    const int err = errno;
+    throw std::runtime_error(pattern + ": cannot make a scratch folder: " + std::strerror(err));
+  }
+  return pattern;
+}
+
+RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path, bool folder)
+    : slot_(take_slot(path.string(), folder)) {
+  if (slot_ < 0) throw std::runtime_error(path.string() + ": too many scratch paths at once, or the path is too long");
+}
+
+RemovedOnSignal::~RemovedOnSignal() {
+  std::lock_guard<std::mutex> lock(g_temporaries_mutex);
+  g_temporaries.used[slot_].store(false);
+}
 
 void write_output(const std::filesystem::path& file, const std::string& bytes) {
   const std::string shown = file.string();

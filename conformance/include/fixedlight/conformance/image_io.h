@@ -53,4 +53,22 @@ FloatImage read_exr(const std::filesystem::path& file);
 void write_output(const std::filesystem::path& file, const std::string& bytes);
 void write_file_atomically(const std::filesystem::path& file, const std::string& bytes);  // = write_output
 
+// Scratch space a run makes for itself (`fixedlight random`'s candidate scenes): a fresh folder
+// in the system's temporary folder, PREFIX plus six random characters (mkdtemp: private, never a
+// pre-made one).
+std::filesystem::path make_scratch_folder(const std::string& prefix);
+// While it lives, `path` is removed if SIGTERM, SIGINT or SIGHUP ends the process: a file by
+// unlink, a folder (`folder`, which must be empty by then) by rmdir after every file. It does
+// not remove anything otherwise: the owner does, when done.
+class RemovedOnSignal {
+ public:
+  explicit RemovedOnSignal(const std::filesystem::path& path, bool folder = false);
+  ~RemovedOnSignal();
+  RemovedOnSignal(const RemovedOnSignal&) = delete;
+  RemovedOnSignal& operator=(const RemovedOnSignal&) = delete;
+
+ private:
+  int slot_;
+};
+
 }  // namespace fl::conformance
