@@ -47,3 +47,13 @@ endforeach()
 
 # Every scene compiled as C against OSMesa, pixel for pixel against the reference and fixedlight render.
 add_subdirectory(tests/compiled_c)
+
+# ---- fuzzing (tools/fuzz.sh): the whole command path under libFuzzer, ASan and UBSan ----
+if(FL_FUZZ)
+  add_executable(fl_command_fuzz ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/command_path_fuzz.cpp)
+  target_link_libraries(fl_command_fuzz PRIVATE fl_conformance nlohmann_json::nlohmann_json)
+  target_include_directories(fl_command_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/scenes/src)
+  target_link_options(fl_command_fuzz PRIVATE -fsanitize=fuzzer)
+  target_compile_definitions(fl_command_fuzz PRIVATE
+    FL_FUZZ_RESULT_SCENE="${CMAKE_CURRENT_SOURCE_DIR}/fuzz/reference_result_scene.scn")
+endif()

@@ -282,6 +282,12 @@ void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run)
 
 }  // namespace
 
+ReferenceRun read_reference_result(const std::vector<char>& bytes) {
+  ReferenceRun run;
+  parse_result(bytes, -1, run);
+  return run;
+}
+
 ReferenceRun run_reference(const std::filesystem::path& scene_file, const ReferenceOptions& options) {
   ReferenceRun run;
   const auto start = std::chrono::steady_clock::now();

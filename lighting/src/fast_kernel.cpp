@@ -17,10 +17,24 @@
 // GCC 12 warns, falsely, that the undefined pass-through operand inside many AVX-512 intrinsics
 // (_mm512_sqrt_ps, _mm512_cvtepi32_ps, ...) may be used uninitialized (GCC bug 105593, fixed in
 // GCC 13); every lane of their mask is on, so that operand is never read.
+#if !defined(__clang__)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #pragma GCC diagnostic ignored "-Wuninitialized"
 #include <immintrin.h>
 #define FL_FAST_KERNEL 1
+// Each instruction set's code is compiled for that set alone: GCC's target pragmas, or clang's
+// attribute pragma (clang builds the fuzz targets, tools/fuzz.sh).
+#if defined(__clang__)
+#define FL_TARGET_AVX2 _Pragma("clang attribute push(__attribute__((target(\"avx2,fma\"))), apply_to = function)")
+#define FL_TARGET_AVX512 \
+  _Pragma("clang attribute push(__attribute__((target(\"avx512f,avx512dq,avx2,fma\"))), apply_to = function)")
+#define FL_TARGET_END _Pragma("clang attribute pop")
+#else
+#define FL_TARGET_AVX2 _Pragma("GCC push_options") _Pragma("GCC target(\"avx2,fma\")")
+#define FL_TARGET_AVX512 _Pragma("GCC push_options") _Pragma("GCC target(\"avx512f,avx512dq,avx2,fma\")")
+#define FL_TARGET_END _Pragma("GCC pop_options")
+#endif
 #endif
 
 namespace fl::lighting::fast {
@@ -80,8 +94,7 @@ inline const float* quad_of(const LightingInput<float>* in, int count, int verte
 
 // Each instruction set's lane operations, then the shared body (fast_kernel_body.h), compiled for
 // that set alone; its functions run only after covers() and isa_for() said the CPU has it.
-#pragma GCC push_options
-#pragma GCC target("avx2,fma")
+FL_TARGET_AVX2
 namespace avx2 {
 
 constexpr int kLanes = 8;
@@ -150,12 +163,11 @@ inline void store_lit(LitColor<float>* o, V pf, V pb, V sf, V sb, int quad) {
 #include "fast_kernel_body.h"
 
 }  // namespace avx2
-#pragma GCC pop_options
+FL_TARGET_END
 
 // AVX-512 (F and DQ): sixteen lanes, compares into mask registers. Zen 4 and 5 and Intel's
 // server parts have it; the operations are the same IEEE operations as AVX2's, so the bits are.
-#pragma GCC push_options
-#pragma GCC target("avx512f,avx512dq,avx2,fma")
+FL_TARGET_AVX512
 namespace avx512 {
 
 constexpr int kLanes = 16;
@@ -223,7 +235,7 @@ inline void store_lit(LitColor<float>* o, V pf, V pb, V sf, V sb, int quad) {
 #include "fast_kernel_body.h"
 
 }  // namespace avx512
-#pragma GCC pop_options
+FL_TARGET_END
 
 void light(const DerivedLighting<float>& d, std::span<const LightingInput<float>> in, std::span<LitColor<float>> out,
            unsigned threads) {

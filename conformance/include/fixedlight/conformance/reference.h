@@ -47,6 +47,11 @@ struct ReferenceRun {
   std::vector<double> frame_seconds;  // with bench_repeats: every frame of every repeat, in order
 };
 
+// A reference child's result bytes (the wire format of reference_child.cpp) as a run: anything
+// that does not add up (sizes, counts, feedback tokens) is a Failed run that says why, with
+// nothing of it kept. What run_reference does with the child's output; the fuzz target's way in.
+ReferenceRun read_reference_result(const std::vector<char>& bytes);
+
 // Runs the scene file through OSMesa in a child process (the fl-reference executable).
 ReferenceRun run_reference(const std::filesystem::path& scene_file, const ReferenceOptions& options);
 
