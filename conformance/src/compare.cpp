@@ -283,6 +283,20 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   }
 
   const auto t0 = std::chrono::steady_clock::now();
+  // The engine's side of the comparison has one time limit, its base runs and every variation
+  // trial of defect recognition together (each run gets what is left of it).
+  const double limit = options.time_limit_seconds;
+  const auto seconds_left = [&] {
+    return limit > 0.0 ? limit - std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() : 0.0;
+  };
+  const auto run_limit = [&](const char* what) {
+    if (limit <= 0.0) return 0.0;
+    const double left = seconds_left();
+    if (left <= 0.0)
+      throw TimeLimitExceeded(fmt::format("{}: the engine's runs passed the time limit of {} s before {}", scene.path,
+                                          limit, what));
+    return left;
+  };
   EngineOptions eo;
   eo.keep_draws = !ref.color_sums.empty();
   eo.variations = options.variations;
@@ -297,6 +311,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   EngineOptions so = eo;  // the spec run keeps its draws' lighting inputs for the attribution
   so.keep_draws = so.keep_draws || options.attribute;
   so.keep_lighting_inputs = options.attribute;
+  so.time_limit_seconds = run_limit("the spec mode's run");
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, so);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -341,6 +356,7 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   lo.llvmpipe_program = true;
   lo.feedback_pass_vbo = false;  // its pixels are compared with the render pass
   if (compare_pixels) {
+    lo.time_limit_seconds = run_limit("the run with llvmpipe's program arithmetic");
     const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
     c.llvmpipe_diff = diff_vertices(Arithmetic::Float, Driver::Llvmpipe, compared(lp.feedback), compared(ref.feedback));
     if (!ref.color_sums.empty()) llvmpipe_sums = diff_color_sums(options.driver, lp.draws, ref.color_sums);
@@ -484,10 +500,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
                        [](const PixelDiff& p) { return p.pass() || (p.max_diff[0] == 0 && p.coverage_mismatches == 0); }) &&
            draw_inputs.any_draw_has(lighting::kTwoSidedPerVertexBackMaterial);
   };
-  const auto try_variations = [&](uint32_t bits) {
+  const auto try_variations_once = [&](uint32_t bits, double seconds) {
     VariationTrial t;
     EngineOptions with = eo;
     with.variations |= bits;
+    with.time_limit_seconds = seconds;
     const EngineRun<Arithmetic::Float> quirk = run_engine<Arithmetic::Float>(scene, with);
     VertexDiff q = diff_vertices(Arithmetic::Float, options.driver, compared(quirk.feedback), compared(ref.feedback));
     // Against llvmpipe, as for the comparison itself: where the structure differs only by a
@@ -543,6 +560,26 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     // 1868: a projective modelview's normal matrix, and a back specular tracking the colour).
     t.rest_is_back_x_only = !t.explains && pixels_back_x_only(qp);
     return t;
+  };
+  // Recognition stops at the time limit: every trial after it explains nothing, and a failure
+  // says that it stopped (a scene whose engine run takes seconds would otherwise try some 190
+  // variations and their pairs for minutes).
+  bool recognition_stopped = false;
+  int trials = 0;
+  const auto try_variations = [&](uint32_t bits) {
+    if (recognition_stopped) return VariationTrial{};
+    double seconds = 0.0;
+    if (limit > 0.0 && (seconds = seconds_left()) <= 0.0) {
+      recognition_stopped = true;
+      return VariationTrial{};
+    }
+    try {
+      ++trials;
+      return try_variations_once(bits, seconds);
+    } catch (const TimeLimitExceeded&) {
+      recognition_stopped = true;
+      return VariationTrial{};
+    }
   };
   const auto defect_with_signature = [&](uint32_t bit) -> const KnownDefect* {
     const auto& all = known_defects();
@@ -762,6 +799,9 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
       c.verdict = Verdict::Fail;
       c.reason = fmt::format("{} (not explained by the listed defect {}: with variation {} the engine still differs)",
                              problems.front(), c.defect->id, variation.name);
+      if (recognition_stopped)
+        c.reason = fmt::format("{} (the listed defect {} was not tried: the time limit of {} s passed first)",
+                               problems.front(), c.defect->id, limit);
     }
   } else if (const KnownDefect* d = options.recognise_defects ? recognise() : nullptr) {
     // A scene nobody listed (a program, a trace, a user's scene) meeting a registered defect:
@@ -822,6 +862,10 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     else if (!float_side_differs)
       c.reason += "; the float mode, rounding as the reference does, matches the reference: the exact equation and "
                   "the reference's single precision part here, and no registered defect names it";
+    if (recognition_stopped)
+      c.reason += fmt::format("; defect recognition stopped at the time limit of {} s after {} variation trials, so a "
+                              "known defect may still explain it (--time-limit)",
+                              limit, trials);
   }
   return c;
 }

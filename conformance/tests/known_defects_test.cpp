@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -15,6 +16,7 @@
 #include "fixedlight/conformance/known_defects.h"
 #include "fixedlight/lighting/deviation.h"
 #include "fixedlight/lighting/spec_conditions.h"
+#include "fixedlight/scenes/parser.h"
 
 namespace fc = fl::conformance;
 namespace fs = std::filesystem;
@@ -471,4 +473,37 @@ TEST_CASE("a variation that leaves exactly the signature is named with it, thoug
     CHECK(c.second_defect->id == "two-sided-back-material-x-only");
     CHECK(c.second_by_signature);
   }
+}
+
+TEST_CASE("defect recognition stops at the comparison's time limit and says so", "[conformance][defects]") {
+  // An unexplained difference tries every variation, their pairs, a triple and a quadruple: some
+  // 190 engine runs. Under a time limit that the base runs fit in but the trials do not, it stops
+  // there, and the failure says why instead of running on.
+  const fs::path scene_file = fs::path(FL_CORPUS_DIR) / "light_spot_ambient.scn";
+  const fl::scenes::Scene scene = fl::scenes::load_scene(scene_file);
+  fc::ReferenceOptions ro;
+  ro.driver = fc::Driver::Softpipe;
+  const fc::ReferenceRun ref = fc::run_reference(scene_file, ro);
+  REQUIRE(ref.status == fc::ReferenceRun::Status::Ok);
+  fc::CompareOptions o;
+  o.driver = fc::Driver::Softpipe;
+  o.attribute = false;
+  o.deviations = fl::lighting::kDevSpotSkipsAmbient;
+  o.time_limit_seconds = 0.0;  // no limit: every trial
+  auto t0 = std::chrono::steady_clock::now();
+  const fc::SceneComparison full = fc::compare_with_reference(scene_file, scene, ref, o);
+  const double full_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  REQUIRE(full.verdict == fc::Verdict::Fail);
+  CHECK(full.reason.find("stopped at the time limit") == std::string::npos);
+  // The base runs take engine_seconds (the float and spec runs); recognition many times that.
+  REQUIRE(full_seconds > 8 * full.engine_seconds);
+  o.time_limit_seconds = 3 * full.engine_seconds;
+  t0 = std::chrono::steady_clock::now();
+  const fc::SceneComparison cut = fc::compare_with_reference(scene_file, scene, ref, o);
+  const double cut_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  INFO(cut.reason);
+  CHECK(cut.verdict == fc::Verdict::Fail);
+  CHECK(cut.defect == nullptr);
+  CHECK_THAT(cut.reason, Catch::Contains("defect recognition stopped at the time limit"));
+  CHECK(cut_seconds < full_seconds / 2);
 }
