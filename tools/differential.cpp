@@ -461,7 +461,7 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
   // A private folder for the scene being compared (one at a time, removed after its comparison):
   // on SIGTERM, SIGINT or SIGHUP the scene and the folder go too (after kill -9 they stay).
   const std::filesystem::path dir = conformance::make_scratch_folder("fixedlight-random-");
-  const conformance::RemovedOnSignal dir_guard(dir, true);
+  const conformance::RemovedOnSignal dir_guard(dir, conformance::RemovedOnSignal::Kind::Folder);
   struct RemoveAtEnd {  // however the run ends: done, or an exception
     std::filesystem::path dir;
     ~RemoveAtEnd() {
@@ -487,7 +487,8 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
     std::filesystem::remove(file, ec);
     return c;
   };
-  for (uint64_t seed = options.first_seed; seed <= options.last_seed; ++seed) {
+  // To the last seed included, also where it is 2^64 - 1 (seed <= last would never be false).
+  for (uint64_t seed = options.first_seed, done = 0; !done; done = seed == options.last_seed, ++seed) {
     const std::string text = generate_scene(seed);
     for (conformance::Driver driver : options.drivers) {
       DifferentialCase dc;

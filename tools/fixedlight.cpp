@@ -45,11 +45,33 @@ constexpr int kExitBadInput = 2;
 constexpr int kExitReferenceFault = 3;  // the reference crashed, hung past its time limit or failed
 
 // An exception as the user reads it: out of memory said in words, never as "std::bad_alloc".
+// The exit code of a run that ended by an exception: its time limit is 1 (as a difference is),
+// anything else is the input's or the arguments' (memory, a limit, an output that cannot be
+// written): 2.
+int exit_for(const std::exception& e);
+
 std::string error_text(const std::exception& e) {
   if (dynamic_cast<const std::bad_alloc*>(&e))
     return "out of memory: the input needs more memory than this machine can give (the limits are in the README, "
            "under \"Limits and exit codes\")";
   return e.what();
+}
+
+// Whether an output the user named is one of the run's inputs: writing it would destroy the input.
+bool overwrites_input(const std::string& output, const std::vector<std::filesystem::path>& inputs) {
+  std::error_code ec;
+  if (output.empty() || output == "-") return false;
+  for (const std::filesystem::path& in : inputs)
+    if (std::filesystem::equivalent(output, in, ec) && !ec) {
+      std::cerr << "fixedlight: " << output << ": is an input of this run (" << in.string()
+                << "); writing it would destroy it: name another output\n";
+      return true;
+    }
+  return false;
+}
+
+int exit_for(const std::exception& e) {
+  return dynamic_cast<const fc::TimeLimitExceeded*>(&e) ? kExitFail : kExitBadInput;
 }
 
 // Seconds as a limit: a finite number in [0.001, 10^7] (NaN, infinity and 1e308 are not "no
@@ -65,6 +87,16 @@ const CLI::Validator kSeconds = CLI::Validator(
     "SECONDS");
 
 // A seed: a decimal number from 0 to 2^64 - 1, nothing else (-1 and 2^64 were taken as 2^64 - 1).
+// The same, or exactly 0 for "no limit" (where --help says so).
+const CLI::Validator kSecondsOrNone = CLI::Validator(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (!text.empty() && *end == '\0' && v == 0.0) return {};
+      return kSeconds(text).empty() ? std::string() : "seconds must be 0 (no limit) or a number from 0.001 to 10000000, not " + text;
+    },
+    "SECONDS");
+
 const CLI::Validator kSeed = CLI::Validator(
     [](std::string& text) -> std::string {
       if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
@@ -84,7 +116,7 @@ fc::Driver parse_driver(const std::string& s) {
 template <class Image>
 bool write_image(const std::filesystem::path& out, const Image& frame) {
   try {
-    if (out.extension() == ".png")
+    if (out.extension() != ".exr")  // .png, or "-", a device or a pipe
       fc::write_png(out, fc::to_rgba8_image(frame));
     else
       fc::write_exr(out, fc::to_float_image(frame));
@@ -145,7 +177,14 @@ int run_render(const std::string& source, const std::string& out, const std::str
   }
   const std::filesystem::path out_path(out);
   const std::string ext = out_path.extension().string();
-  if (ext != ".png" && ext != ".exr") {
+  // The format comes from the name; standard output ("-"), a device or a pipe get PNG unless
+  // their name ends in .exr.
+  std::error_code stat_ec;
+  const auto out_status = std::filesystem::status(out_path, stat_ec);
+  const bool stream = out == "-" || (!stat_ec && std::filesystem::exists(out_status) &&
+                                     !std::filesystem::is_regular_file(out_status) &&
+                                     !std::filesystem::is_directory(out_status));
+  if (ext != ".png" && ext != ".exr" && !stream) {
     std::cerr << "fixedlight render: -o " << out << ": the output must end in .png or .exr\n";
     return kExitBadInput;
   }
@@ -168,7 +207,7 @@ int run_render(const std::string& source, const std::string& out, const std::str
       run = fc::run_engine<fl::Arithmetic::Float>(scene, eo);
     } catch (const std::exception& e) {  // the time limit, a framebuffer too large for memory
       std::cerr << "fixedlight render: " << error_text(e) << "\n";
-      return kExitFail;
+      return exit_for(e);
     }
     if (k >= static_cast<int>(run.frames.size())) {
       std::cerr << fmt::format("fixedlight render: {}: the engine rendered {} frames\n", source, run.frames.size());
@@ -183,7 +222,7 @@ int run_render(const std::string& source, const std::string& out, const std::str
                                "drawn without it (--backend osmesa draws it)\n",
                                k, uses);
     }
-    if (!write_image(out_path, fb)) return kExitFail;
+    if (!write_image(out_path, fb)) return kExitBadInput;  // the output cannot be written
     std::cout << fmt::format("{}: frame {} of {} ({}x{}) written by the engine\n", out, k, frames, fb.width, fb.height);
     return kExitOk;
   }
@@ -201,7 +240,7 @@ int run_render(const std::string& source, const std::string& out, const std::str
     return kExitFail;
   }
   const fc::Frame& f = run.frames[k];
-  if (!write_image(out_path, f)) return kExitFail;
+  if (!write_image(out_path, f)) return kExitBadInput;
   std::cout << fmt::format("{}: frame {} of {} ({}x{}, {}) written by {}\n", out, k, frames, f.width, f.height,
                            run.renderer, backend);
   return kExitOk;
@@ -233,29 +272,42 @@ int run_compare(const std::string& source, const std::string& driver, const std:
     }
     o.variations |= bit;
   }
+  if (overwrites_input(json_path, {source, scene_path})) return kExitBadInput;
+  // The report goes into a fresh folder beside it, swapped in whole at the end (as conform's):
+  // refused before comparing where it would replace a folder that is not a report, or the input.
+  std::optional<fc::ReportFolder> report_folder;
+  if (!report_dir.empty()) {
+    try {
+      report_folder.emplace(report_dir, std::vector<std::filesystem::path>{source, scene_path});
+    } catch (const std::exception& e) {
+      std::cerr << "fixedlight compare: " << error_text(e) << "\n";
+      return kExitBadInput;
+    }
+  }
   fc::SceneComparison c;
   try {
     c = fc::compare_scene(scene_path, o);
   } catch (const std::exception& e) {  // the engine's time limit, a framebuffer too large for memory
     std::cerr << "fixedlight compare: " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   print_comparison(std::cout, c);
   if (!json_path.empty()) {
     try {
-      fc::write_file_atomically(json_path, fc::comparison_json(c).dump(2) + "\n");
+      fc::write_file_atomically(json_path, fc::json_text(comparison_json(c)));
     } catch (const std::exception& e) {
       std::cerr << "fixedlight compare: " << error_text(e) << "\n";
-      return kExitFail;
+      return exit_for(e);
     }
   }
   if (!report_dir.empty() && !(c.verdict == fc::Verdict::Error && c.renderer.empty())) {
     try {
-      const auto files = fc::write_comparison_report(report_dir, c);
+      const auto files = fc::write_comparison_report(report_folder->staging(), c);
+      report_folder->commit();
       std::cout << fmt::format("report: {} ({} files)\n", report_dir, files.size());
     } catch (const std::exception& e) {
       std::cerr << "fixedlight compare: " << error_text(e) << "\n";
-      return kExitFail;
+      return exit_for(e);
     }
   }
   if (c.verdict == fc::Verdict::Error) {
@@ -300,10 +352,11 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
   o.time_limit_seconds = time_limit;
   // The report is written aside and swapped in whole at the end; a folder another run holds is
   // refused.
+  if (overwrites_input(out.json, scenes) || overwrites_input(out.junit, scenes)) return kExitBadInput;
   std::optional<fc::ReportFolder> report_folder;
   if (!report.empty()) {
     try {
-      report_folder.emplace(report);
+      report_folder.emplace(report, scenes);
     } catch (const std::exception& e) {
       std::cerr << "fixedlight conform: " << error_text(e) << "\n";
       return kExitBadInput;
@@ -342,11 +395,11 @@ int run_conform(const std::vector<std::string>& paths, const std::string& driver
       report_folder->commit();
       std::cout << "report: " << report << "\n";
     }
-    if (!out.json.empty()) fc::write_file_atomically(out.json, fc::summary_json(s).dump(2) + "\n");
+    if (!out.json.empty()) fc::write_file_atomically(out.json, fc::json_text(summary_json(s)));
     if (!out.junit.empty()) fc::write_file_atomically(out.junit, fc::junit_xml(s));
   } catch (const std::exception& e) {
     std::cerr << "fixedlight conform: " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   return s.ok() ? kExitOk : kExitFail;
 }
@@ -361,7 +414,7 @@ int write_scene_text(const std::string& out, const std::string& text, const char
     fc::write_file_atomically(out, text);
   } catch (const std::exception& e) {
     std::cerr << "fixedlight " << command << ": " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   return kExitOk;
 }
@@ -473,11 +526,11 @@ int run_bench(const BenchArgs& a) {
     std::cout << std::flush;
   }
   try {
-    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::bench_json(results).dump(2) + "\n");
+    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::json_text(bench_json(results)));
     if (!a.plot.empty()) fc::write_file_atomically(a.plot, fc::bench_svg(results));
   } catch (const std::exception& e) {
     std::cerr << "fixedlight bench: " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   return kExitOk;
 }
@@ -521,15 +574,15 @@ int run_stress(const StressArgs& a) {
     });
   } catch (const std::exception& e) {
     std::cerr << (terminal ? "\n" : "") << "fixedlight stress: " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   if (terminal) std::cerr << "\r\033[K";
   fc::print_stress(std::cout, r);
   try {
-    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::stress_json(r).dump(2) + "\n");
+    if (!a.json.empty()) fc::write_file_atomically(a.json, fc::json_text(stress_json(r)));
   } catch (const std::exception& e) {
     std::cerr << "fixedlight stress: " << error_text(e) << "\n";
-    return kExitFail;
+    return exit_for(e);
   }
   return r.ok() ? kExitOk : kExitFail;
 }
@@ -544,13 +597,21 @@ struct RandomArgs {
 // fixedlight random: generated scenes through both drivers; failures cut down and written.
 int run_random(const RandomArgs& a) {
   fl::tools::DifferentialOptions o;
+  // N or A-B, each a decimal seed from 0 to 2^64 - 1 (digits only: no sign, nothing that wraps).
+  const auto seed_of = [](const std::string& text, unsigned long long* out) {
+    if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+    errno = 0;
+    *out = std::strtoull(text.c_str(), nullptr, 10);
+    return errno != ERANGE;
+  };
   unsigned long long first = 0, last = 0;
-  char tail = 0;
-  if (std::sscanf(a.seeds.c_str(), "%llu-%llu%c", &first, &last, &tail) == 2 && first >= 1 && first <= last) {
-  } else if (std::sscanf(a.seeds.c_str(), "%llu%c", &first, &tail) == 1 && first >= 1) {
-    last = first;
-  } else {
-    std::cerr << "fixedlight random: --seeds " << a.seeds << ": expected N or A-B with 1 <= A <= B\n";
+  const std::size_t dash = a.seeds.find('-');
+  const bool ok = dash == std::string::npos
+                      ? seed_of(a.seeds, &first) && seed_of(a.seeds, &last)
+                      : seed_of(a.seeds.substr(0, dash), &first) && seed_of(a.seeds.substr(dash + 1), &last) && first <= last;
+  if (!ok) {
+    std::cerr << "fixedlight random: --seeds " << a.seeds
+              << ": expected N or A-B, seeds from 0 to 18446744073709551615 with A <= B\n";
     return kExitBadInput;
   }
   o.first_seed = first;
@@ -609,7 +670,9 @@ int main(int argc, char** argv) {
   render->add_option("scene", scene, kInputHelp)->required()->check(CLI::ExistingFile);
   render->add_option("--frames", input_args.frames, kFramesHelp);
   render->add_option("--events", input_args.events, kEventsHelp)->check(CLI::ExistingFile);
-  render->add_option("-o,--output", out, "Output image: .png (RGBA8, top row first) or .exr (float RGBA + Z)")
+  render->add_option("-o,--output", out,
+                     "Output image: .png (RGBA8, top row first) or .exr (float RGBA + Z); - (standard output), a "
+                     "device or a pipe get PNG")
       ->required();
   render->add_option("--backend", backend, "Who renders: the engine (default) or Mesa's OSMesa")
       ->check(CLI::IsMember({"engine", "osmesa"}));
@@ -692,8 +755,8 @@ int main(int argc, char** argv) {
       ->check(kSeed);
   stress->add_option("--cases", stress_args.options.cases, "Cases to run (default 1000)")->check(CLI::Range(1, 100000000));
   stress->add_option("--seconds", stress_args.options.seconds,
-                     "Stop after this many seconds (default, or 0: no limit)")
-      ->check(CLI::Range(0.0, 1e7));
+                     "Stop after this many seconds, 0.001 to 10000000 (default, or 0: no limit)")
+      ->check(kSecondsOrNone);
   stress->add_option("--osmesa-every", stress_args.options.osmesa_every,
                      "Also compare every N-th case with OSMesa softpipe (default 50; 0: never)")
       ->check(CLI::Range(0, 100000000));

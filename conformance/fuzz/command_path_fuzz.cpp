@@ -116,7 +116,7 @@ void compare(const fl::scenes::Scene& scene, const fc::ReferenceRun& ref, uint64
   const fc::SceneComparison c = fc::compare_with_reference(scene.path, scene, ref, options);
   std::ostringstream text;
   fc::print_comparison(text, c);
-  const std::string json = fc::comparison_json(c).dump();
+  const std::string json = fc::json_text(fc::comparison_json(c));
   if (text.str().empty() || json.empty()) __builtin_trap();
 }
 

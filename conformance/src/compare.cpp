@@ -307,11 +307,18 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   // llvmpipe's pow approximation) but takes llvmpipe's answers where NaN or infinity meets an
   // operation, which no tolerance can cover.
   eo.llvmpipe_nan = options.driver == Driver::Llvmpipe;
+  // Frames are kept by the run whose pixels are compared or shown, and only there: every kept
+  // frame is a framebuffer copy (16 bytes a pixel, 32 with the float colours a report's OpenEXR
+  // shows), so a long scene's memory is counted once, not once a run.
+  const bool compare_pixels = options.driver == Driver::Llvmpipe;
+  eo.keep_frames = !compare_pixels && options.keep_images;
+  eo.float_colors = options.keep_images;
   const EngineRun<Arithmetic::Float> fl32 = run_engine<Arithmetic::Float>(scene, eo);
   EngineOptions so = eo;  // the spec run keeps its draws' lighting inputs for the attribution
   so.keep_draws = so.keep_draws || options.attribute;
   so.keep_lighting_inputs = options.attribute;
   so.time_limit_seconds = run_limit("the spec mode's run");
+  so.keep_frames = false;
   const EngineRun<Arithmetic::Spec> fl64 = run_engine<Arithmetic::Spec>(scene, so);
   c.engine_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
@@ -350,11 +357,11 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
   c.error_mismatches = modelled_only(scene, diff_errors(fl32.log.errors, ref.errors));
   // The rasterizer reproduces llvmpipe's rules; softpipe rasterizes differently, so pixels are
   // compared against llvmpipe only, from a float-mode run with llvmpipe's program arithmetic.
-  const bool compare_pixels = options.driver == Driver::Llvmpipe;
   ColorSumDiff llvmpipe_sums;  // the colour sums of the llvmpipe flavour (against llvmpipe)
   EngineOptions lo = eo;
   lo.llvmpipe_program = true;
   lo.feedback_pass_vbo = false;  // its pixels are compared with the render pass
+  lo.keep_frames = true;
   if (compare_pixels) {
     lo.time_limit_seconds = run_limit("the run with llvmpipe's program arithmetic");
     const EngineRun<Arithmetic::Float> lp = run_engine<Arithmetic::Float>(scene, lo);
@@ -512,6 +519,8 @@ SceneComparison compare_with_reference(const std::filesystem::path& scene_file, 
     EngineOptions lo_with = with;
     lo_with.llvmpipe_program = true;
     lo_with.feedback_pass_vbo = false;
+    lo_with.keep_frames = true;  // its pixels are compared
+    lo_with.float_colors = false;
     std::optional<EngineRun<Arithmetic::Float>> lq;
     // Likewise where every vertex left outside lies in a sliver (another kept, or one culled on
     // one side only) or has colours apart only above 1 on both sides, by llvmpipe's pow amplified
@@ -1169,7 +1178,7 @@ std::vector<std::filesystem::path> write_comparison_report(const std::filesystem
   std::ostringstream text;
   print_comparison(text, c);
   write_file_atomically(file("comparison.txt"), text.str());
-  write_file_atomically(file("comparison.json"), comparison_json(c).dump(2) + "\n");
+  write_file_atomically(file("comparison.json"), json_text(comparison_json(c)));
   // A scene made from a program or a trace goes with the report: it is what was compared.
   if (!c.scene_file.empty() && c.scene_file != c.scene) {
     std::ifstream in(c.scene_file, std::ios::binary);

@@ -10,8 +10,10 @@
 // process ends by that signal (after kill -9 one may be left, named .NAME.XXXXXX).
 #include "fixedlight/conformance/image_io.h"
 
+#include <dirent.h>
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/syscall.h>
 #include <unistd.h>
 
 #include <array>
@@ -34,7 +36,7 @@ constexpr std::size_t kMaxPath = 4096;
 struct Temporaries {
   std::array<std::array<char, kMaxPath>, kMaxTemporaries> path{};
   std::array<std::atomic<bool>, kMaxTemporaries> used{};
-  std::array<bool, kMaxTemporaries> folder{};  // removed by rmdir, after every file
+  std::array<uint8_t, kMaxTemporaries> kind{};  // RemovedOnSignal::Kind: files first, then trees, then folders
 };
 Temporaries g_temporaries;
 std::mutex g_temporaries_mutex;  // taking and releasing slots (not in the handler)
@@ -43,11 +45,65 @@ mode_t g_umask = 022;  // read once with the handlers: umask() is process-wide, 
 struct sigaction g_previous[3];
 constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
 
+constexpr uint8_t kFile = 0, kFolder = 1, kTree = 2;
+
+// Removes the folder `dir_fd` holds open, and everything in it, `depth` levels deep at most: only
+// system calls (getdents64, unlinkat, openat, close), no allocation, as a signal handler may.
+void remove_contents(int dir_fd, int depth) {
+  alignas(8) char buf[4096];
+  // A few passes from the start: removing entries while reading the folder may skip some.
+  for (int pass = 0; pass < 4; ++pass) {
+    ::lseek(dir_fd, 0, SEEK_SET);
+    int removed = 0, seen = 0;
+    for (long n; (n = ::syscall(SYS_getdents64, dir_fd, buf, sizeof buf)) > 0;) {
+      for (long off = 0; off < n;) {
+        struct Entry {
+          uint64_t ino;
+          int64_t off;
+          unsigned short reclen;
+          unsigned char type;
+          char name[1];
+        };
+        const auto* e = reinterpret_cast<const Entry*>(buf + off);
+        off += e->reclen;
+        const char* name = e->name;
+        if (name[0] == '.' && (name[1] == 0 || (name[1] == '.' && name[2] == 0))) continue;
+        ++seen;
+        if (e->type == DT_DIR) {
+          if (depth > 0) {
+            const int sub = ::openat(dir_fd, name, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+            if (sub >= 0) {
+              remove_contents(sub, depth - 1);
+              ::close(sub);
+            }
+          }
+          removed += ::unlinkat(dir_fd, name, AT_REMOVEDIR) == 0;
+        } else {
+          removed += ::unlinkat(dir_fd, name, 0) == 0;
+        }
+      }
+    }
+    if (seen == 0 || removed == 0) return;
+  }
+}
+
+void remove_tree(const char* path) {
+  const int fd = ::open(path, O_RDONLY | O_DIRECTORY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return;
+  remove_contents(fd, 8);
+  ::close(fd);
+  ::rmdir(path);
+}
+
 void remove_temporaries_and_reraise(int sig) {
-  for (std::size_t i = 0; i < kMaxTemporaries; ++i)
-    if (g_temporaries.used[i].load() && !g_temporaries.folder[i]) ::unlink(g_temporaries.path[i].data());
-  for (std::size_t i = 0; i < kMaxTemporaries; ++i)
-    if (g_temporaries.used[i].load() && g_temporaries.folder[i]) ::rmdir(g_temporaries.path[i].data());
+  for (uint8_t kind : {kFile, kTree, kFolder})
+    for (std::size_t i = 0; i < kMaxTemporaries; ++i) {
+      if (!g_temporaries.used[i].load() || g_temporaries.kind[i] != kind) continue;
+      const char* p = g_temporaries.path[i].data();
+      if (kind == kFile) ::unlink(p);
+      else if (kind == kTree) remove_tree(p);
+      else ::rmdir(p);
+    }
   for (int k = 0; k < 3; ++k)
     if (kSignals[k] == sig) ::sigaction(sig, &g_previous[k], nullptr);
   ::raise(sig);
@@ -91,7 +147,7 @@ class Temporary {
         if (!g_temporaries.used[i].load()) slot_ = static_cast<int>(i);
       if (slot_ < 0) throw std::runtime_error(target.string() + ": cannot write: too many outputs at once");
       std::memcpy(g_temporaries.path[slot_].data(), s.c_str(), s.size() + 1);
-      g_temporaries.folder[slot_] = false;
+      g_temporaries.kind[slot_] = kFile;
       fd_ = ::mkstemp(g_temporaries.path[slot_].data());
       if (fd_ < 0) {
         const int err = errno;
@@ -175,14 +231,14 @@ void write_in_place(const std::filesystem::path& target, const std::string& byte
 }
 
 // A registry slot for `path` (a file or, with `folder`, an empty folder), or -1 when full.
-int take_slot(const std::string& path, bool folder) {
+int take_slot(const std::string& path, uint8_t kind) {
   if (path.size() + 1 > kMaxPath) return -1;
   std::lock_guard<std::mutex> lock(g_temporaries_mutex);
   install_handlers();
   for (std::size_t i = 0; i < kMaxTemporaries; ++i)
     if (!g_temporaries.used[i].load()) {
       std::memcpy(g_temporaries.path[i].data(), path.c_str(), path.size() + 1);
-      g_temporaries.folder[i] = folder;
+      g_temporaries.kind[i] = kind;
       g_temporaries.used[i].store(true);
       return static_cast<int>(i);
     }
@@ -200,8 +256,8 @@ std::filesystem::path make_scratch_folder(const std::string& prefix) {
   return pattern;
 }
 
-RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path, bool folder)
-    : slot_(take_slot(path.string(), folder)) {
+RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path, Kind kind)
+    : slot_(take_slot(path.string(), kind == Kind::File ? kFile : kind == Kind::Folder ? kFolder : kTree)) {
   if (slot_ < 0) throw std::runtime_error(path.string() + ": too many scratch paths at once, or the path is too long");
 }
 

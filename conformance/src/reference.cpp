@@ -270,6 +270,11 @@ void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run)
     for (std::size_t k = 0; k + 3 < sums.size(); k += 4)
       run.color_sums.push_back({sums[k], sums[k + 1], sums[k + 2], sums[k + 3]});
     run.frame_seconds = r.vec<double>();
+  } catch (const std::bad_alloc&) {
+    run = ReferenceRun{};
+    run.status = ReferenceRun::Status::BadInput;  // the input's size, not the reference's fault
+    run.message = "out of memory reading the reference's result: the scene needs more memory than this machine can "
+                  "give (the limits are in the README, under \"Limits and exit codes\")";
   } catch (const std::exception& e) {
     run.status = ReferenceRun::Status::Failed;
     run.feedback.clear();  // nothing of a result that does not add up is used

@@ -498,7 +498,23 @@ void put_header(wire::Writer& w, ReferenceRun::Status st, const std::string& mes
 namespace {
 
 // One scene, replayed as the options ask: the whole result in the wire format.
+wire::Writer run_scene_or_throw(const std::string& path, bool want_feedback, bool want_frames, int bench_repeats);
+
+// Out of memory in the child is the input's size, said in words (never an uncaught
+// std::bad_alloc, which aborts): the parent reports it as bad input.
 wire::Writer run_scene(const std::string& path, bool want_feedback, bool want_frames, int bench_repeats) {
+  try {
+    return run_scene_or_throw(path, want_feedback, want_frames, bench_repeats);
+  } catch (const std::bad_alloc&) {
+    wire::Writer w;
+    put_header(w, ReferenceRun::Status::BadInput,
+               "out of memory: the reference needs more memory than this machine can give for this scene (the "
+               "limits are in the README, under \"Limits and exit codes\")");
+    return w;
+  }
+}
+
+wire::Writer run_scene_or_throw(const std::string& path, bool want_feedback, bool want_frames, int bench_repeats) {
   wire::Writer w;
   scenes::Scene scene;
   try {

@@ -46,7 +46,11 @@ std::vector<std::filesystem::path> collect_scenes(const std::vector<std::string>
     } else if (std::filesystem::is_regular_file(path)) {
       out.push_back(path);
     } else {
-      throw std::runtime_error(p + ": no such scene file or folder");
+      std::error_code ec;
+      throw std::runtime_error(p + (std::filesystem::exists(path, ec)
+                                        ? ": not a regular file or a folder (a FIFO, a device or a socket): scenes are "
+                                          "read from regular files"
+                                        : ": no such scene file or folder"));
     }
   }
   return out;
@@ -180,8 +184,8 @@ void print_summary(std::ostream& os, const RunSummary& s) {
 void write_report(const std::filesystem::path& dir, const RunSummary& s) {
   std::filesystem::create_directories(dir);
   for (const SceneComparison& c : s.results)
-    write_file_atomically(dir / (report_folder_name(c) + ".json"), comparison_json(c).dump(2) + "\n");
-  write_file_atomically(dir / "summary.json", summary_json(s).dump(2) + "\n");
+    write_file_atomically(dir / (report_folder_name(c) + ".json"), json_text(comparison_json(c)));
+  write_file_atomically(dir / "summary.json", json_text(summary_json(s)));
   std::ostringstream text;
   print_summary(text, s);
   write_file_atomically(dir / "summary.txt", text.str());
@@ -255,29 +259,81 @@ std::string junit_xml(const RunSummary& s) {
   return xml;
 }
 
-ReportFolder::ReportFolder(const std::filesystem::path& target) : target_(target) {
-  const std::filesystem::path parent = target.has_parent_path() ? target.parent_path() : std::filesystem::path(".");
-  const std::string name = target.filename().string();
+namespace {
+
+constexpr const char* kReportMarker = ".fixedlight-report";
+
+// The folder a report goes to: a symbolic link the user gave is followed to the folder it names
+// (the link stays), and a name such as "." or "out/" becomes the folder's own path, so that the
+// staging folder and the lock sit beside it.
+std::filesystem::path report_target(const std::filesystem::path& given) {
+  std::error_code ec;
+  std::filesystem::path p = std::filesystem::absolute(given, ec);
+  if (ec) p = given;
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(p, ec))) {
+    const std::filesystem::path resolved = std::filesystem::canonical(p, ec);
+    if (!ec) p = resolved;
+  }
+  p = p.lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // "out/" -> "out"
+  return p;
+}
+
+}  // namespace
+
+ReportFolder::ReportFolder(const std::filesystem::path& given, const std::vector<std::filesystem::path>& inputs)
+    : target_(report_target(given)) {
+  const std::filesystem::path parent = target_.parent_path();
+  const std::string name = target_.filename().string();
+  const std::string shown = given.string();
+  if (name.empty() || name == "." || name == ".." || target_ == target_.root_path())
+    throw std::runtime_error(shown + ": cannot write the report there: name a folder of its own");
   std::error_code ec;
   std::filesystem::create_directories(parent, ec);
-  if (std::filesystem::exists(target) && !std::filesystem::is_directory(target))
-    throw std::runtime_error(target.string() + ": cannot write the report: it is a file, not a folder");
-  const std::filesystem::path lock = parent / ("." + name + ".lock");
-  lock_fd_ = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
-  if (lock_fd_ < 0) throw std::runtime_error(target.string() + ": cannot lock the report folder: " + std::strerror(errno));
+  const auto st = std::filesystem::symlink_status(target_, ec);
+  if (std::filesystem::exists(st)) {
+    if (!std::filesystem::is_directory(st))
+      throw std::runtime_error(shown + ": cannot write the report: it is a file, not a folder");
+    // Only a folder an earlier report made (its marker file) or an empty one is replaced: the
+    // swap removes everything the old folder holds.
+    const bool empty = std::filesystem::is_empty(target_, ec);
+    if (!empty && !std::filesystem::exists(target_ / kReportMarker, ec))
+      throw std::runtime_error(shown + ": cannot write the report there: the folder exists, holds files, and is not "
+                               "a fixedlight report folder (no " + std::string(kReportMarker) +
+                               " in it); replacing it would delete them: name a new or empty folder");
+  }
+  // Nor one that holds an input of this run (a report folder the scenes were put in).
+  for (const std::filesystem::path& in : inputs) {
+    const std::filesystem::path abs = std::filesystem::weakly_canonical(in, ec);
+    if (ec) continue;
+    const auto rel = abs.lexically_relative(target_);
+    if (!rel.empty() && *rel.begin() != "..")
+      throw std::runtime_error(shown + ": cannot write the report there: it holds " + in.string() +
+                               ", an input of this run, which replacing the folder would delete");
+  }
+  lock_path_ = parent / ("." + name + ".lock");
+  lock_fd_ = ::open(lock_path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (lock_fd_ < 0) throw std::runtime_error(shown + ": cannot lock the report folder: " + std::strerror(errno));
   if (::flock(lock_fd_, LOCK_EX | LOCK_NB) != 0) {
     ::close(lock_fd_);
     lock_fd_ = -1;
-    throw std::runtime_error(target.string() + ": another fixedlight run is writing this report folder");
+    throw std::runtime_error(shown + ": another fixedlight run is writing this report folder");
   }
+  // Staging folders a run killed by SIGKILL left (no run holds the lock now): removed.
+  for (const auto& e : std::filesystem::directory_iterator(parent, ec))
+    if (e.path().filename().string().rfind("." + name + ".new-", 0) == 0) std::filesystem::remove_all(e.path(), ec);
   std::string templ = (parent / ("." + name + ".new-XXXXXX")).string();
   if (!::mkdtemp(templ.data())) {
     const int err = errno;
     ::close(lock_fd_);
     lock_fd_ = -1;
-    throw std::runtime_error(target.string() + ": cannot write the report: " + std::strerror(err));
+    throw std::runtime_error(shown + ": cannot write the report: " + std::strerror(err));
   }
   staging_ = templ;
+  // Removed, with the lock, if SIGTERM, SIGINT or SIGHUP ends the run.
+  staging_guard_.emplace(staging_, RemovedOnSignal::Kind::Tree);
+  lock_guard_.emplace(lock_path_);
+  write_output(staging_ / kReportMarker, "A folder fixedlight conform/compare --report wrote; the next report replaces it whole.\n");
 }
 
 void ReportFolder::commit() {
@@ -296,7 +352,12 @@ void ReportFolder::commit() {
 ReportFolder::~ReportFolder() {
   std::error_code ec;
   if (!committed_ && !staging_.empty()) std::filesystem::remove_all(staging_, ec);
-  if (lock_fd_ >= 0) ::close(lock_fd_);
+  staging_guard_.reset();
+  if (lock_fd_ >= 0) {
+    ::unlink(lock_path_.c_str());  // still holding it: a run that opened it already was refused
+    ::close(lock_fd_);
+  }
+  lock_guard_.reset();
 }
 
 }  // namespace fl::conformance

@@ -155,6 +155,7 @@ TEST_CASE("a selection with no scene is an error that says where it looked", "[c
   CHECK(fl::conformance::collect_scenes({(dir / "sub").string()}).size() == 1);
   CHECK_THROWS_WITH(fl::conformance::collect_scenes({(dir / "missing").string()}),
                     Catch::Contains("no such scene file or folder"));
+  CHECK_THROWS_WITH(fl::conformance::collect_scenes({"/dev/null"}), Catch::Contains("not a regular file or a folder"));
   fs::remove_all(dir);
 }
 
@@ -164,6 +165,7 @@ TEST_CASE("a report folder is locked against other runs and swapped in whole", "
   fs::remove_all(base);
   fs::create_directories(base / "report");
   { std::ofstream(base / "report" / "stale.json") << "{}"; }  // a file of an earlier run
+  { std::ofstream(base / "report" / ".fixedlight-report") << "a report\n"; }  // which an earlier report made
   {
     fl::conformance::ReportFolder folder(base / "report");
     // A second run on the same folder is refused while the first holds it.
@@ -175,10 +177,11 @@ TEST_CASE("a report folder is locked against other runs and swapped in whole", "
   }
   CHECK(fs::exists(base / "report" / "summary.txt"));
   CHECK_FALSE(fs::exists(base / "report" / "stale.json"));
-  // Only the report and its lock file are left beside it.
+  // Only the report is left beside it (its lock removed at the end), marked as a report.
   std::size_t entries = 0;
-  for (const auto& e : fs::directory_iterator(base)) entries += e.path().filename() != ".report.lock";
+  for (auto it = fs::directory_iterator(base); it != fs::directory_iterator(); ++it) ++entries;
   CHECK(entries == 1);
+  CHECK(fs::exists(base / "report" / ".fixedlight-report"));
   // A run that does not commit leaves the old report as it was and no staging folder.
   {
     fl::conformance::ReportFolder abandoned(base / "report");
@@ -187,7 +190,57 @@ TEST_CASE("a report folder is locked against other runs and swapped in whole", "
   CHECK(fs::exists(base / "report" / "summary.txt"));
   CHECK_FALSE(fs::exists(base / "report" / "half.txt"));
   entries = 0;
-  for (const auto& e : fs::directory_iterator(base)) entries += e.path().filename() != ".report.lock";
+  for (auto it = fs::directory_iterator(base); it != fs::directory_iterator(); ++it) ++entries;
   CHECK(entries == 1);
+  fs::remove_all(base);
+}
+
+TEST_CASE("a report never replaces a folder that is not a report, or one holding an input", "[conformance][runner][report]") {
+  namespace fs = std::filesystem;
+  const fs::path base = fs::temp_directory_path() / ("fl_report_refusals_" + std::to_string(::getpid()));
+  fs::remove_all(base);
+  // `conform corp --report corp` deleted the scenes; any folder named as the report lost its files.
+  fs::create_directories(base / "precious" / "sub");
+  { std::ofstream(base / "precious" / "thesis.txt") << "data"; }
+  CHECK_THROWS_WITH(fl::conformance::ReportFolder(base / "precious"),
+                    Catch::Contains("is not a fixedlight report folder") && Catch::Contains("would delete them"));
+  CHECK_THROWS_WITH(fl::conformance::ReportFolder(base / "precious" / ".."), Catch::Contains("cannot write the report there"));
+  CHECK(fs::exists(base / "precious" / "thesis.txt"));
+  CHECK(fs::exists(base / "precious" / "sub"));
+  // A report folder an input was put in.
+  fs::create_directories(base / "old");
+  { std::ofstream(base / "old" / ".fixedlight-report") << "a report\n"; }
+  { std::ofstream(base / "old" / "mine.scn") << "glClear(GL_COLOR_BUFFER_BIT);\n"; }
+  CHECK_THROWS_WITH(fl::conformance::ReportFolder(base / "old", {base / "old" / "mine.scn"}),
+                    Catch::Contains("an input of this run"));
+  CHECK(fs::exists(base / "old" / "mine.scn"));
+  // An empty folder is taken; a link to a report folder is followed and stays a link.
+  fs::create_directories(base / "empty");
+  {
+    fl::conformance::ReportFolder folder(base / "empty");
+    folder.commit();
+  }
+  CHECK(fs::exists(base / "empty" / ".fixedlight-report"));
+  fs::create_directory_symlink("empty", base / "link");
+  {
+    fl::conformance::ReportFolder folder(base / "link");
+    { std::ofstream(folder.staging() / "summary.txt") << "through the link"; }
+    folder.commit();
+  }
+  CHECK(fs::is_symlink(base / "link"));
+  CHECK(fs::exists(base / "empty" / "summary.txt"));
+  // A link or a device left inside an old report is swapped out with it, never written through.
+  { std::ofstream(base / "victim.txt") << "untouched"; }
+  fs::create_symlink("../victim.txt", base / "empty" / "comparison.txt");
+  {
+    fl::conformance::ReportFolder folder(base / "empty");
+    { std::ofstream(folder.staging() / "comparison.txt") << "new"; }
+    folder.commit();
+  }
+  std::ifstream victim(base / "victim.txt");
+  std::string text;
+  std::getline(victim, text);
+  CHECK(text == "untouched");
+  CHECK_FALSE(fs::is_symlink(base / "empty" / "comparison.txt"));
   fs::remove_all(base);
 }

@@ -47,7 +47,7 @@ TEST_CASE("a scratch file and folder registered for removal are gone after SIGTE
       fs::create_directories(folder);
       std::ofstream(file) << "glClear(GL_COLOR_BUFFER_BIT);\n";
       std::ofstream(kept) << "not registered\n";
-      const fc::RemovedOnSignal folder_guard(folder, true);
+      const fc::RemovedOnSignal folder_guard(folder, fc::RemovedOnSignal::Kind::Folder);
       const fc::RemovedOnSignal file_guard(file);
       raise(sig);
       _exit(0);  // not reached: the signal ends the process

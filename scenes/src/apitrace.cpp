@@ -164,6 +164,15 @@ void Reader::fail(const std::string& message) const {
 
 int Reader::byte() { return source_->get(); }
 
+template <class Map>
+Map& Reader::signature_slot(Map& signatures) {
+  // Each signature is written once and then referred to by its number; a program has some
+  // thousands. Past the limit the stream is not a program's (each new one would stay in memory).
+  if (signatures.size() >= kMaxSignatures)
+    fail("more than " + std::to_string(kMaxSignatures) + " signatures of one kind: not a trace a program writes");
+  return signatures;
+}
+
 int Reader::need_byte(const char* what) {
   const int b = source_->get();
   if (b < 0) fail(source_->error.empty() ? std::string("the trace ends inside ") + what + ": it is truncated"
@@ -246,7 +255,7 @@ Value Reader::value(int depth) {
             std::string name = string("an enum name");
             sig.values.emplace_back(std::move(name), sint("an enum value"));
           }
-          it = enums_.emplace(id, std::move(sig)).first;
+          it = signature_slot(enums_).emplace(id, std::move(sig)).first;
         }
         v.integer = sint("an enum value");
         for (const auto& [name, value] : it->second.values)
@@ -260,7 +269,7 @@ Value Reader::value(int depth) {
           EnumSig sig;
           std::string name = string("an enum name");
           sig.values.emplace_back(std::move(name), sint("an enum value"));
-          it = enums_.emplace(id, std::move(sig)).first;
+          it = signature_slot(enums_).emplace(id, std::move(sig)).first;
         }
         v.text = it->second.values[0].first;
         v.integer = it->second.values[0].second;
@@ -278,7 +287,7 @@ Value Reader::value(int depth) {
           std::string name = string("a bitmask flag");
           sig.flags.emplace_back(std::move(name), uint("a bitmask flag's value"));
         }
-        bitmasks_.emplace(id, std::move(sig));
+        signature_slot(bitmasks_).emplace(id, std::move(sig));
       }
       v.integer = static_cast<int64_t>(uint("a bitmask value"));
       break;
@@ -301,7 +310,7 @@ Value Reader::value(int depth) {
         const uint64_t n = uint("a struct signature's size");
         if (n > 4096) fail("a struct of " + std::to_string(n) + " members");
         for (uint64_t k = 0; k < n; ++k) sig.members.push_back(string("a struct member name"));
-        it = structs_.emplace(id, std::move(sig)).first;
+        it = signature_slot(structs_).emplace(id, std::move(sig)).first;
       }
       v.text = it->second.name;
       const std::size_t members = it->second.members.size();
@@ -380,6 +389,11 @@ bool Reader::next(Call& out) {
       return false;
     }
     if (event == 0x00) {
+      // A program's trace has a call or two in flight per thread (entered, not yet left); a stream
+      // that only enters calls (a gzip of zeros is 4 bytes a call) would keep every one in memory.
+      if (pending_.size() >= kMaxCallsInFlight)
+        fail("more than " + std::to_string(kMaxCallsInFlight) +
+             " calls entered and not left: not a trace a program writes (the trace is corrupt)");
       Call c;
       c.no = next_call_++;
       if (version_ >= 4) c.thread = static_cast<uint32_t>(uint("a thread number"));
@@ -391,7 +405,7 @@ bool Reader::next(Call& out) {
         const uint64_t n = uint("a function's argument count");
         if (n > 64) fail("a function with " + std::to_string(n) + " arguments");
         for (uint64_t k = 0; k < n; ++k) sig.arg_names.push_back(string("an argument name"));
-        it = functions_.emplace(id, std::move(sig)).first;
+        it = signature_slot(functions_).emplace(id, std::move(sig)).first;
       }
       c.name = it->second.name;
       c.arg_names = it->second.arg_names;

@@ -107,6 +107,10 @@ class Reader {
   std::map<uint64_t, StructSig> structs_;
   std::map<uint64_t, bool> frames_;  // backtrace frames: only their ids matter
   std::map<uint64_t, Call> pending_;
+  static constexpr std::size_t kMaxCallsInFlight = 4096;
+  static constexpr std::size_t kMaxSignatures = std::size_t{1} << 20;
+  template <class Map>
+  Map& signature_slot(Map& signatures);
   uint64_t next_call_ = 0;
   const Call* current_ = nullptr;  // for messages
 };

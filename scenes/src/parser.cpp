@@ -816,7 +816,7 @@ class Parser final : public NameResolver {
   // A frame as a comparison keeps it: the engine's and the reference's RGBA8 colour and 32-bit
   // depth, at the window size in force.
   std::size_t frame_bytes() const {
-    return std::size_t{16} * static_cast<std::size_t>(std::max(scene_.window_width, 1)) *
+    return detail::kFrameBytesPerPixel * static_cast<std::size_t>(std::max(scene_.window_width, 1)) *
            static_cast<std::size_t>(std::max(scene_.window_height, 1));
   }
   void charge(std::size_t bytes, const SourceLocation& where, const char* what) {
@@ -912,6 +912,17 @@ Scene load_scene(const std::filesystem::path& path) {
   const auto st = std::filesystem::status(path, ec);
   if (ec) throw ParseError(SourceLocation{file, 0, 0}, "cannot read the file: " + ec.message());
   if (std::filesystem::is_directory(st)) throw ParseError(SourceLocation{file, 0, 0}, "is a folder, not a scene file");
+  // A FIFO would block until something writes to it, outside every time limit; a device never
+  // ends (/dev/zero) or is empty: a scene is read from a regular file (/proc's are, though they
+  // say size 0).
+  if (!std::filesystem::is_regular_file(st))
+    throw ParseError(SourceLocation{file, 0, 0},
+                     std::string("is not a regular file (") +
+                         (std::filesystem::is_fifo(st)       ? "a FIFO"
+                          : std::filesystem::is_socket(st)   ? "a socket"
+                          : std::filesystem::is_character_file(st) || std::filesystem::is_block_file(st) ? "a device"
+                                                                : "not a file") +
+                         "): scenes are read from regular files; write it to one first");
   const auto size = std::filesystem::file_size(path, ec);
   if (!ec && size > limit) throw too_large(std::to_string(size) + " bytes");
   std::ifstream in(path, std::ios::binary);

@@ -1,6 +1,8 @@
 // The scene language: literals, expressions, conversions, arrays, pointers, frames, GLUT, and
 // every error message with its exact position.
 #include <catch2/catch.hpp>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -1442,7 +1444,7 @@ TEST_CASE("what a scene expands to is counted as it is parsed: shapes, calls and
   // 100,000 buffer swaps in a 2 MB file kept 6.45 GB of frames: refused where the budget is
   // passed (a lowered budget here, so that the test allocates little).
   fl::scenes::detail::ParseLimits small;
-  small.max_scene_bytes = std::size_t{1} << 20;  // 1 MiB: 16 frames of 64 x 64
+  small.max_scene_bytes = std::size_t{1} << 20;  // 1 MiB: 3 frames of 64 x 64 at 80 bytes a pixel
   std::string swaps = "glutInitWindowSize(64, 64);\n";
   for (int i = 0; i < 100; ++i) swaps += "glutSwapBuffers();\n";
   CHECK_THROWS_WITH(fl::scenes::detail::parse_scene(swaps, "t.scn", small),
@@ -1457,4 +1459,12 @@ TEST_CASE("a scene file is read to its end whatever its size says", "[scenes][pa
   // /proc files say 0 bytes and have content; it is read (and here refused as no scene).
   CHECK_THROWS_WITH(fl::scenes::load_scene("/proc/self/status"), Catch::Contains("/proc/self/status:1:1:"));
   CHECK_THROWS_WITH(fl::scenes::load_scene("/tmp"), Catch::Contains("is a folder, not a scene file"));
+  // A FIFO would block until written (outside every time limit), a device never end or be empty.
+  CHECK_THROWS_WITH(fl::scenes::load_scene("/dev/null"), Catch::Contains("is not a regular file (a device)"));
+  CHECK_THROWS_WITH(fl::scenes::load_scene("/dev/zero"), Catch::Contains("is not a regular file (a device)"));
+  const std::string fifo = "/tmp/fl-parser-fifo-" + std::to_string(::getpid()) + ".scn";
+  ::unlink(fifo.c_str());
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  CHECK_THROWS_WITH(fl::scenes::load_scene(fifo), Catch::Contains("is not a regular file (a FIFO)"));
+  ::unlink(fifo.c_str());
 }

@@ -45,4 +45,11 @@ std::vector<std::string> describe_lighting(const lighting::DerivedLighting<doubl
 
 nlohmann::json attribution_json(const Attribution& a);
 
+// A report's JSON as written to a file: indented, ending in a newline, and bytes that are not
+// UTF-8 (a file name in another encoding, a string a crafted reference result holds) replaced by
+// U+FFFD instead of failing the whole report (nlohmann::json's dump throws on them).
+inline std::string json_text(const nlohmann::json& j) {
+  return j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) + "\n";
+}
+
 }  // namespace fl::conformance

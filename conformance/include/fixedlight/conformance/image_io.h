@@ -58,11 +58,13 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
 // pre-made one).
 std::filesystem::path make_scratch_folder(const std::string& prefix);
 // While it lives, `path` is removed if SIGTERM, SIGINT or SIGHUP ends the process: a file by
-// unlink, a folder (`folder`, which must be empty by then) by rmdir after every file. It does
-// not remove anything otherwise: the owner does, when done.
+// unlink; a Folder (empty by then) by rmdir after every file; a Tree with all it holds (a report's
+// staging folder: files and folders of its own, eight levels at most), with system calls only, as
+// a signal handler may. It does not remove anything otherwise: the owner does, when done.
 class RemovedOnSignal {
  public:
-  explicit RemovedOnSignal(const std::filesystem::path& path, bool folder = false);
+  enum class Kind { File, Folder, Tree };
+  explicit RemovedOnSignal(const std::filesystem::path& path, Kind kind = Kind::File);
   ~RemovedOnSignal();
   RemovedOnSignal(const RemovedOnSignal&) = delete;
   RemovedOnSignal& operator=(const RemovedOnSignal&) = delete;

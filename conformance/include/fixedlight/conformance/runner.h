@@ -4,10 +4,12 @@
 #include <filesystem>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "fixedlight/conformance/compare.h"
+#include "fixedlight/conformance/image_io.h"
 #include "fixedlight/conformance/inputs.h"
 
 namespace fl::conformance {
@@ -63,9 +65,14 @@ void write_report(const std::filesystem::path& dir, const RunSummary& s);
 // (renameat2 RENAME_EXCHANGE), so that a reader never sees two runs' results mixed and no stale
 // file of an earlier run stays. Without commit() the staging folder is removed. Throws
 // std::runtime_error naming the folder when another run holds it.
+//
+// Only an empty folder or one an earlier report made (it holds .fixedlight-report) is replaced,
+// never one that holds an input of the run (`inputs`): replacing removes all it holds. A
+// symbolic link given is followed to its folder. Staging folders a killed run left are removed;
+// on SIGTERM, SIGINT or SIGHUP the staging folder and the lock go.
 class ReportFolder {
  public:
-  explicit ReportFolder(const std::filesystem::path& target);
+  explicit ReportFolder(const std::filesystem::path& target, const std::vector<std::filesystem::path>& inputs = {});
   ~ReportFolder();
   ReportFolder(const ReportFolder&) = delete;
   ReportFolder& operator=(const ReportFolder&) = delete;
@@ -73,7 +80,8 @@ class ReportFolder {
   void commit();
 
  private:
-  std::filesystem::path target_, staging_;
+  std::filesystem::path target_, staging_, lock_path_;
+  std::optional<RemovedOnSignal> staging_guard_, lock_guard_;
   int lock_fd_ = -1;
   bool committed_ = false;
 };
