@@ -53,7 +53,8 @@ float ubyte_color(int64_t u) {
 
 template <Arithmetic A>
 EngineBackend<A>::EngineBackend(const scenes::Scene& scene, const EngineOptions& options)
-    : machine_(scene.window_width, scene.window_height),
+    : scene_path_(scene.path),
+      machine_(scene.window_width, scene.window_height),
       feedback_(scene.window_height, A == Arithmetic::Float && options.llvmpipe_program && raster::reference_uses_fma()),
       options_(options) {
   machine_.set_variations(options.variations);
@@ -372,7 +373,22 @@ template <Arithmetic A>
 void EngineBackend<A>::drawn(std::optional<raster::ProcessedDraw<A>>& d, raster::DrawPath path) {
   if (!d) return;
   lit_vertices_ += d->size();
-  if (options_.feedback) feedback_.draw(*d, path);
+  if (options_.feedback) {
+    feedback_.draw(*d, path);
+    // A comparison keeps the feedback of each arithmetic and the reference's (a polygon of
+    // millions of vertices, within the array limits, is millions of triangles): refused while
+    // half the memory available is still free, not run out of memory.
+    const std::size_t bytes = feedback_.items().size() * sizeof(raster::FeedbackItem<T>);
+    if (bytes >= next_feedback_check_) {
+      next_feedback_check_ = bytes + (std::size_t{256} << 20);
+      if (!raster::fits_in_memory(bytes * kFeedbackCopies))
+        throw std::runtime_error(fmt::format(
+            "{}: its feedback takes {} MiB in one arithmetic after {} tokens, and a comparison keeps it in every "
+            "arithmetic and the reference's: more than half of the {} MiB of memory available; too large to compare "
+            "(`render` draws it without feedback)",
+            scene_path_, bytes >> 20, feedback_.items().size(), raster::available_memory_bytes() >> 20));
+    }
+  }
   if (rasterizer_) {
     if (path == raster::DrawPath::Immediate) {
       raster::ProcessedDraw<A> prim = *d;

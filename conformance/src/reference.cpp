@@ -1,5 +1,6 @@
 // The parent side of the reference: spawn fl-reference, enforce the time limit, read the result.
 #include "fixedlight/conformance/reference.h"
+#include "fixedlight/raster/machine.h"
 
 #include <fcntl.h>
 #include <poll.h>
@@ -242,6 +243,17 @@ void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run)
     run.version = r.str();
     for (uint32_t e : r.vec<uint32_t>()) run.errors.push_back(static_cast<GLError>(e));
     const std::vector<float> fb = r.vec<float>();
+    // Parsed, the tokens take up to six times their floats' bytes (a point is 9 floats, 36 bytes,
+    // and one FeedbackItem), and the engine's runs hold as much again: a polygon of millions of
+    // vertices is refused here while memory is left, not parsed until it runs out.
+    if (!raster::fits_in_memory(fb.size() * sizeof(float) * 6 * 2)) {
+      run = ReferenceRun{};
+      run.status = ReferenceRun::Status::BadInput;
+      run.message = "the reference's feedback holds " + std::to_string(fb.size()) +
+                    " floats, which parsed and compared would take more than half of the memory available: too "
+                    "large to compare (`render` draws it without feedback)";
+      return;
+    }
     std::string error;
     run.feedback = parse_feedback(fb, &error);
     if (!error.empty()) {

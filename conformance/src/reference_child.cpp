@@ -14,7 +14,10 @@
 #include <string>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "fixedlight/conformance/reference.h"
+#include "fixedlight/raster/machine.h"
 #include "fixedlight/conformance/replay.h"
 #include "fixedlight/scenes/parser.h"
 #include "wire.h"
@@ -582,6 +585,13 @@ wire::Writer run_scene_or_throw(const std::string& path, bool want_feedback, boo
       // Unclamped colours: the vertex diff compares what lighting computed, not its clamp.
       auto clamp = reinterpret_cast<ClampColorFn>(OSMesaGetProcAddress("glClampColor"));
       if (clamp) clamp(0x891A /* GL_CLAMP_VERTEX_COLOR */, GL_FALSE);
+      if (!raster::fits_in_memory(size * sizeof(GLfloat))) {
+        put_header(w, ReferenceRun::Status::BadInput,
+                   fmt::format("{}: its feedback needs more than {} MiB, over half of the memory available: too large "
+                               "to compare (`render` draws it without feedback)",
+                               path, (size * sizeof(GLfloat)) >> 20));
+        return w;
+      }
       std::vector<GLfloat> buf(size);
       glFeedbackBuffer(static_cast<GLsizei>(buf.size()), GL_3D_COLOR, buf.data());
       glRenderMode(GL_FEEDBACK);

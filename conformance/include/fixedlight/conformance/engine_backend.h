@@ -125,6 +125,11 @@ class EngineBackend : public Backend {
   // reference's.
   void unmodelled(const scenes::Call& c, const std::vector<scenes::ArrayDecl>& arrays);
 
+  std::string scene_path_;
+  // The feedback a comparison holds at once: the float, spec and llvmpipe-flavour runs' and the
+  // reference's (kept for the memory check in drawn()).
+  static constexpr std::size_t kFeedbackCopies = 4;
+  std::size_t next_feedback_check_ = std::size_t{256} << 20;
   raster::Machine<A> machine_;
   raster::FeedbackEmitter<A> feedback_;
   EngineOptions options_;
