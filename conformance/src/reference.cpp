@@ -112,7 +112,10 @@ std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>
       else {
         it.token = raster::FeedbackToken::PassThrough;
         it.pass_through = b[i++];
-        draw = static_cast<uint32_t>(it.pass_through);
+        // The replay's markers are draw numbers; any other value (a crafted result: converting a
+        // float out of uint32_t's range is undefined) marks no draw.
+        const float p = it.pass_through;
+        draw = p >= 0.0f && p < 4294967296.0f ? static_cast<uint32_t>(p) : UINT32_MAX;
         it.draw_index = draw;
       }
     } else if (token == float(GL_POINT_TOKEN)) {
