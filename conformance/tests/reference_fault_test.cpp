@@ -1,6 +1,7 @@
 // A reference child that crashes, hangs or writes garbage is reported with the scene and what
 // happened (the signal, the time limit); the parent carries on. The "reference" here is a small
 // script put in place through FIXEDLIGHT_REFERENCE, the override the runner honours.
+#include <GL/gl.h>
 #include <catch2/catch.hpp>
 
 #include <sys/stat.h>
@@ -268,4 +269,40 @@ TEST_CASE("a reference result whose sizes do not add up is refused before it is 
   CHECK(run.status == fc::ReferenceRun::Status::Failed);
   CHECK_THAT(run.message, Catch::Contains("frame 0 is 64x64 with 4 colour bytes"));
   CHECK(run.frames.empty());
+}
+
+TEST_CASE("a crafted reference result is read without undefined behaviour, and reported as JSON",
+          "[conformance][fault]") {
+  // Found by the command-path fuzz target: a pass-through of 3.7e19 converted to uint32_t, and a
+  // renderer string that is not UTF-8 made the JSON report throw.
+  std::vector<char> bytes;
+  auto pod = [&](auto v) {
+    const char* p = reinterpret_cast<const char*>(&v);
+    bytes.insert(bytes.end(), p, p + sizeof v);
+  };
+  auto str = [&](const std::string& s) {
+    pod(uint64_t(s.size()));
+    bytes.insert(bytes.end(), s.begin(), s.end());
+  };
+  pod(uint32_t(0x46524546));  // "FERF"
+  pod(uint32_t(0));           // Ok
+  str("");
+  str("bad \xC8\xFF renderer");
+  str("1.0");
+  pod(uint64_t(0));                                      // errors
+  const std::vector<float> fb = {float(GL_PASS_THROUGH_TOKEN), 3.7e19f, float(GL_PASS_THROUGH_TOKEN), -5.0f};
+  pod(uint64_t(fb.size()));
+  for (float f : fb) pod(f);
+  pod(uint32_t(0));  // frames
+  pod(uint64_t(0));  // colour sums
+  pod(uint64_t(0));  // frame seconds
+  const fc::ReferenceRun run = fc::read_reference_result(bytes);
+  REQUIRE(run.status == fc::ReferenceRun::Status::Ok);
+  REQUIRE(run.feedback.size() == 2);
+  CHECK(run.feedback[0].draw_index == UINT32_MAX);
+  CHECK(run.feedback[1].draw_index == UINT32_MAX);
+  fc::SceneComparison c;
+  c.renderer = run.renderer;
+  const std::string json = fc::json_text(fc::comparison_json(c));
+  CHECK_THAT(json, Catch::Contains("bad \xEF\xBF\xBD"));  // U+FFFD for the bytes that are not UTF-8
 }
