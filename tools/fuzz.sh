@@ -53,8 +53,11 @@ if [ "$which" != parser ]; then
   corpus="$build/fuzz-corpus-command"
   seed_scenes "$corpus"
   # Real reference results for the fixed scene, from both drivers: the reader's valid inputs.
+  # (softpipe as the tool runs it: without draw's LLVM path, which crashes inside libLLVM in a
+  # clang-ASan process.)
   for driver in llvmpipe softpipe; do
-    ASAN_OPTIONS=detect_leaks=0 GALLIUM_DRIVER=$driver "$build/bin/fl-reference" \
+    draw_llvm=$([ "$driver" = softpipe ] && echo 0 || echo 1)
+    ASAN_OPTIONS=detect_leaks=0 GALLIUM_DRIVER=$driver DRAW_USE_LLVM=$draw_llvm "$build/bin/fl-reference" \
       "$root/conformance/fuzz/reference_result_scene.scn" >"$corpus/result-$driver.bin" 2>/dev/null ||
       rm -f "$corpus/result-$driver.bin"
   done
