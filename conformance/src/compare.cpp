@@ -68,8 +68,7 @@ std::vector<raster::FeedbackItem<T>> without_draws(const std::vector<raster::Fee
   bool dropping = false;
   for (const auto& item : items) {
     if (item.token == raster::FeedbackToken::PassThrough) {
-      const double p = static_cast<double>(item.pass_through);  // a draw number, or no draw's
-      const uint32_t marker = p >= 0.0 && p < 4294967296.0 ? static_cast<uint32_t>(p) : UINT32_MAX;
+      const uint32_t marker = raster::marked_draw(item.pass_through);
       dropping = std::any_of(ranges.begin(), ranges.end(),
                              [&](const auto& r) { return marker >= r.first && marker < r.second; });
       out.push_back(item);

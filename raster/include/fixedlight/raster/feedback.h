@@ -51,6 +51,13 @@ struct FeedbackItem {
   FeedbackVertex<T> v[3];
 };
 
+// The draw a pass-through token marks: the replay's markers are draw numbers; any other value
+// (a crafted reference result: converting a float out of uint32_t's range is undefined) marks
+// no draw, UINT32_MAX.
+inline uint32_t marked_draw(float pass_through) {
+  return pass_through >= 0.0f && pass_through < 4294967296.0f ? static_cast<uint32_t>(pass_through) : UINT32_MAX;
+}
+
 // Whether a triangle's winding (window coordinates) is below the resolution of float window
 // coordinates (kFloatWindowResolution): moving its vertices by that much can change its sign.
 bool winding_below_float_resolution(double ax, double ay, double bx, double by, double cx, double cy);
