@@ -109,30 +109,23 @@ void EngineBackend<A>::vbo_attribute(VboModel::Attribute a, int components, bool
 
 template <Arithmetic A>
 void EngineBackend<A>::end_frame(int) {
-  if (machine_.inside_begin_end()) {
-    // A frame that ends between glBegin and glEnd cannot be read: GL 2.1 section 2.6.3 makes
-    // glFlush, glFinish and glReadPixels INVALID_OPERATION there, and glutSwapBuffers begins with
-    // glFlush (freeglut fg_display.c). The error waits for the next glGetError, after glEnd; the
-    // open primitive and what vbo holds with it are drawn later, into a later frame. The frame
-    // shows what the last frame read showed (the zeroed window before the first): OSMesa copies
-    // rendering to its buffer only at a flush that succeeds (Mesa 22.3, measured: a glClear and
-    // a flushed triangle before it are not in it).
-    record(GLError::InvalidOperation);
-    frame_seconds_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_start_).count());
-    if (rasterizer_ && options_.keep_frames) {
-      if (frames_.empty()) {
-        const raster::Framebuffer& now = rasterizer_->framebuffer();
-        frames_.emplace_back(now.width, now.height, now.has_depth, !now.rgba_float.empty());
-      } else {
-        frames_.push_back(frames_.back());
-      }
-    }
-    frame_start_ = std::chrono::steady_clock::now();
-    return;
-  }
-  if (rasterizer_) flush_pending();
+  // A frame that ends between glBegin and glEnd cannot be read: GL 2.1 section 2.6.3 makes
+  // glFlush, glFinish and glReadPixels INVALID_OPERATION there, and glutSwapBuffers begins with
+  // glFlush (freeglut fg_display.c). The error waits for the next glGetError, after glEnd; the
+  // open primitive and what vbo holds with it are drawn later, into a later frame. The frame
+  // shows what the last frame read showed (the zeroed window before the first): OSMesa copies
+  // rendering to its buffer only at a flush that succeeds (Mesa 22.3, measured: a glClear and
+  // a flushed triangle before it are not in it).
+  const bool unreadable = machine_.inside_begin_end();
+  if (unreadable) record(GLError::InvalidOperation);
+  else if (rasterizer_) flush_pending();
   frame_seconds_.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - frame_start_).count());
-  if (rasterizer_ && options_.keep_frames) frames_.push_back(rasterizer_->framebuffer());
+  if (rasterizer_ && options_.keep_frames) {
+    const raster::Framebuffer& now = rasterizer_->framebuffer();
+    if (!unreadable) frames_.push_back(now);
+    else if (frames_.empty()) frames_.emplace_back(now.width, now.height, now.has_depth, !now.rgba_float.empty());
+    else frames_.push_back(frames_.back());
+  }
   frame_start_ = std::chrono::steady_clock::now();  // copying the frame is not the frame's time
 }
 
