@@ -112,10 +112,7 @@ std::vector<raster::FeedbackItem<float>> parse_feedback(const std::vector<float>
       else {
         it.token = raster::FeedbackToken::PassThrough;
         it.pass_through = b[i++];
-        // The replay's markers are draw numbers; any other value (a crafted result: converting a
-        // float out of uint32_t's range is undefined) marks no draw.
-        const float p = it.pass_through;
-        draw = p >= 0.0f && p < 4294967296.0f ? static_cast<uint32_t>(p) : UINT32_MAX;
+        draw = raster::marked_draw(it.pass_through);
         it.draw_index = draw;
       }
     } else if (token == float(GL_POINT_TOKEN)) {
@@ -233,6 +230,14 @@ bool wait_until(pid_t pid, std::chrono::steady_clock::time_point deadline, int* 
   }
 }
 
+// Kills the child's whole process group (the child and anything it started) and waits for the
+// child's end, its wait status into `status`.
+void kill_group(pid_t pid, int* status) {
+  kill(-pid, SIGKILL);
+  while (waitpid(pid, status, 0) < 0 && errno == EINTR) {
+  }
+}
+
 // The child's result (the wire format of reference_child.cpp) into `run`; `status` is the
 // child's wait status, for the message of a result that does not parse (-1 when it still runs).
 void parse_result(const std::vector<char>& bytes, int status, ReferenceRun& run) {
@@ -347,10 +352,8 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   bool timed_out = end == ReadEnd::TimedOut;
   close(out[0]);
   if (end == ReadEnd::Complete) {  // the limit reached: a child that floods its output
-    kill(-pid, SIGKILL);
     int status = 0;
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
+    kill_group(pid, &status);
     run.status = ReferenceRun::Status::Failed;
     run.message = "the reference wrote more than 2 GiB, more than any scene's result holds";
     return run;
@@ -359,11 +362,7 @@ ReferenceRun run_reference(const std::filesystem::path& scene_file, const Refere
   // deadline, then its whole process group is killed.
   int status = 0;
   if (!timed_out) timed_out = !wait_until(pid, deadline, &status);
-  if (timed_out) {
-    kill(-pid, SIGKILL);
-    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-  }
+  if (timed_out) kill_group(pid, &status);
   run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   if (report_abnormal_end(timed_out, status, options.time_limit_seconds, run)) return run;
   parse_result(bytes, status, run);
@@ -407,11 +406,7 @@ void ReferenceServer::stop(bool kill_it, int* status) {
   close(socket_);  // end of the requests: a serving child exits
   socket_ = -1;
   // One that does not within a few seconds is killed with its process group.
-  if (!wait_until(pid_, std::chrono::steady_clock::now() + std::chrono::seconds(5), status)) {
-    kill(-pid_, SIGKILL);
-    while (waitpid(pid_, status, 0) < 0 && errno == EINTR) {
-    }
-  }
+  if (!wait_until(pid_, std::chrono::steady_clock::now() + std::chrono::seconds(5), status)) kill_group(pid_, status);
   pid_ = -1;
 }
 

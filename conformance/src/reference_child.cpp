@@ -454,6 +454,14 @@ class ColorSumBackend : public Backend {
   GLfloat projection_[16];
 };
 
+// Mesa 22.3's OSMesaDestroyContext crashes (SIGSEGV) while vbo still holds vertices a finished
+// glBegin/glEnd stored, which a scene leaves there when its last frame ended inside
+// glBegin/glEnd (that glFinish failed). Flushed first; inside glBegin/glEnd it is a no-op.
+void destroy_context(OSMesaContext ctx) {
+  glFinish();
+  OSMesaDestroyContext(ctx);
+}
+
 struct Context {
   OSMesaContext ctx = nullptr;
   std::vector<GLubyte> buffer;
@@ -467,12 +475,7 @@ struct Context {
     ok = OSMesaMakeCurrent(ctx, buffer.data(), GL_UNSIGNED_BYTE, s.window_width, s.window_height);
   }
   ~Context() {
-    if (!ctx) return;
-    // Mesa 22.3's OSMesaDestroyContext crashes (SIGSEGV) while vbo still holds vertices a
-    // finished glBegin/glEnd stored, which a scene leaves there when its last frame ended inside
-    // glBegin/glEnd (that glFinish failed). Flushed first; inside glBegin/glEnd it is a no-op.
-    glFinish();
-    OSMesaDestroyContext(ctx);
+    if (ctx) destroy_context(ctx);
   }
 };
 
@@ -628,10 +631,7 @@ wire::Writer run_scene_or_throw(const std::string& path, bool want_feedback, boo
       replay(scene, b, o);
       color_sums = std::move(b.sums);
     }
-    if (ctx) {
-      glFinish();  // as ~Context: destroying with vertices vbo holds crashes
-      OSMesaDestroyContext(ctx);
-    }
+    if (ctx) destroy_context(ctx);
   }
 
   put_header(w, ReferenceRun::Status::Ok, "");
