@@ -461,7 +461,7 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
   // A private folder for the scene being compared (one at a time, removed after its comparison):
   // on SIGTERM, SIGINT or SIGHUP the scene and the folder go too (after kill -9 they stay).
   const std::filesystem::path dir = conformance::make_scratch_folder("fixedlight-random-");
-  const conformance::RemovedOnSignal dir_guard(dir, conformance::RemovedOnSignal::Kind::Folder);
+  const conformance::RemovedOnSignal dir_guard(dir, conformance::RemovedOnSignal::Kind::Tree);
   struct RemoveAtEnd {  // however the run ends: done, or an exception
     std::filesystem::path dir;
     ~RemoveAtEnd() {
@@ -475,7 +475,6 @@ DifferentialSummary run_differential(const DifferentialOptions& options,
   conformance::ReferenceServer llvmpipe(conformance::Driver::Llvmpipe), softpipe(conformance::Driver::Softpipe);
   auto compare_text = [&](const std::string& text, conformance::Driver driver, const std::string& name) {
     const auto file = dir / name;
-    const conformance::RemovedOnSignal file_guard(file);
     conformance::write_file_atomically(file, text);
     conformance::CompareOptions o;
     o.driver = driver;

@@ -36,7 +36,7 @@ constexpr std::size_t kMaxPath = 4096;
 struct Temporaries {
   std::array<std::array<char, kMaxPath>, kMaxTemporaries> path{};
   std::array<std::atomic<bool>, kMaxTemporaries> used{};
-  std::array<uint8_t, kMaxTemporaries> kind{};  // RemovedOnSignal::Kind: files first, then trees, then folders
+  std::array<bool, kMaxTemporaries> tree{};  // a folder removed with all it holds, after every file
 };
 Temporaries g_temporaries;
 std::mutex g_temporaries_mutex;  // taking and releasing slots (not in the handler)
@@ -44,8 +44,6 @@ std::once_flag g_handlers_installed;  // the umask, read once
 mode_t g_umask = 022;  // read once with the handlers: umask() is process-wide, threads write outputs
 struct sigaction g_previous[3];
 constexpr int kSignals[3] = {SIGTERM, SIGINT, SIGHUP};
-
-constexpr uint8_t kFile = 0, kFolder = 1, kTree = 2;
 
 // Removes the folder `dir_fd` holds open, and everything in it, `depth` levels deep at most: only
 // system calls (getdents64, unlinkat, openat, close), no allocation, as a signal handler may.
@@ -96,13 +94,11 @@ void remove_tree(const char* path) {
 }
 
 void remove_temporaries_and_reraise(int sig) {
-  for (uint8_t kind : {kFile, kTree, kFolder})
+  for (const bool trees : {false, true})
     for (std::size_t i = 0; i < kMaxTemporaries; ++i) {
-      if (!g_temporaries.used[i].load() || g_temporaries.kind[i] != kind) continue;
-      const char* p = g_temporaries.path[i].data();
-      if (kind == kFile) ::unlink(p);
-      else if (kind == kTree) remove_tree(p);
-      else ::rmdir(p);
+      if (!g_temporaries.used[i].load() || g_temporaries.tree[i] != trees) continue;
+      if (trees) remove_tree(g_temporaries.path[i].data());
+      else ::unlink(g_temporaries.path[i].data());
     }
   for (int k = 0; k < 3; ++k)
     if (kSignals[k] == sig) ::sigaction(sig, &g_previous[k], nullptr);
@@ -147,7 +143,7 @@ class Temporary {
         if (!g_temporaries.used[i].load()) slot_ = static_cast<int>(i);
       if (slot_ < 0) throw std::runtime_error(target.string() + ": cannot write: too many outputs at once");
       std::memcpy(g_temporaries.path[slot_].data(), s.c_str(), s.size() + 1);
-      g_temporaries.kind[slot_] = kFile;
+      g_temporaries.tree[slot_] = false;
       fd_ = ::mkstemp(g_temporaries.path[slot_].data());
       if (fd_ < 0) {
         const int err = errno;
@@ -230,15 +226,15 @@ void write_in_place(const std::filesystem::path& target, const std::string& byte
   }
 }
 
-// A registry slot for `path` (a file or, with `folder`, an empty folder), or -1 when full.
-int take_slot(const std::string& path, uint8_t kind) {
+// A registry slot for `path` (a file, or a folder with all it holds), or -1 when full.
+int take_slot(const std::string& path, bool tree) {
   if (path.size() + 1 > kMaxPath) return -1;
   std::lock_guard<std::mutex> lock(g_temporaries_mutex);
   install_handlers();
   for (std::size_t i = 0; i < kMaxTemporaries; ++i)
     if (!g_temporaries.used[i].load()) {
       std::memcpy(g_temporaries.path[i].data(), path.c_str(), path.size() + 1);
-      g_temporaries.kind[i] = kind;
+      g_temporaries.tree[i] = tree;
       g_temporaries.used[i].store(true);
       return static_cast<int>(i);
     }
@@ -257,7 +253,7 @@ std::filesystem::path make_scratch_folder(const std::string& prefix) {
 }
 
 RemovedOnSignal::RemovedOnSignal(const std::filesystem::path& path, Kind kind)
-    : slot_(take_slot(path.string(), kind == Kind::File ? kFile : kind == Kind::Folder ? kFolder : kTree)) {
+    : slot_(take_slot(path.string(), kind == Kind::Tree)) {
   if (slot_ < 0) throw std::runtime_error(path.string() + ": too many scratch paths at once, or the path is too long");
 }
 

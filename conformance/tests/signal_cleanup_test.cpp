@@ -35,19 +35,22 @@ void reset_signals() {
 
 }  // namespace
 
-TEST_CASE("a scratch file and folder registered for removal are gone after SIGTERM, SIGINT and SIGHUP",
+TEST_CASE("a scratch file and a folder with all it holds, registered, are gone after SIGTERM, SIGINT and SIGHUP",
           "[conformance][signals]") {
   for (int sig : {SIGTERM, SIGINT, SIGHUP}) {
     const fs::path base = private_folder("fl-signal");
-    const fs::path folder = base / "scratch", file = folder / "scene.scn", kept = base / "kept.txt";
+    const fs::path folder = base / "scratch", file = base / "loose.scn", kept = base / "kept.txt";
+    const fs::path inside = folder / "scene.scn", deeper = folder / "sub" / "frame.png";
     const pid_t child = fork();
     REQUIRE(child >= 0);
     if (child == 0) {
       reset_signals();
-      fs::create_directories(folder);
+      fs::create_directories(folder / "sub");
       std::ofstream(file) << "glClear(GL_COLOR_BUFFER_BIT);\n";
+      std::ofstream(inside) << "glClear(GL_COLOR_BUFFER_BIT);\n";
+      std::ofstream(deeper) << "not a png\n";
       std::ofstream(kept) << "not registered\n";
-      const fc::RemovedOnSignal folder_guard(folder, fc::RemovedOnSignal::Kind::Folder);
+      const fc::RemovedOnSignal folder_guard(folder, fc::RemovedOnSignal::Kind::Tree);
       const fc::RemovedOnSignal file_guard(file);
       raise(sig);
       _exit(0);  // not reached: the signal ends the process

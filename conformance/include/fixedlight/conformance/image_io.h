@@ -57,13 +57,13 @@ void write_file_atomically(const std::filesystem::path& file, const std::string&
 // in the system's temporary folder, PREFIX plus six random characters (mkdtemp: private, never a
 // pre-made one).
 std::filesystem::path make_scratch_folder(const std::string& prefix);
-// While it lives, `path` is removed if SIGTERM, SIGINT or SIGHUP ends the process: a file by
-// unlink; a Folder (empty by then) by rmdir after every file; a Tree with all it holds (a report's
-// staging folder: files and folders of its own, eight levels at most), with system calls only, as
-// a signal handler may. It does not remove anything otherwise: the owner does, when done.
+// While it lives, `path` is removed if SIGTERM, SIGINT or SIGHUP ends the process: a File by
+// unlink; a Tree (a scratch or staging folder) after every file, with all it holds (files and
+// folders of its own, eight levels at most), with system calls only, as a signal handler may. It
+// does not remove anything otherwise: the owner does, when done.
 class RemovedOnSignal {
  public:
-  enum class Kind { File, Folder, Tree };
+  enum class Kind { File, Tree };
   explicit RemovedOnSignal(const std::filesystem::path& path, Kind kind = Kind::File);
   ~RemovedOnSignal();
   RemovedOnSignal(const RemovedOnSignal&) = delete;
