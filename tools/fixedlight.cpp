@@ -97,13 +97,18 @@ const CLI::Validator kSecondsOrNone = CLI::Validator(
     },
     "SECONDS");
 
+// A seed: a decimal number from 0 to 2^64 - 1, digits only (no sign, nothing that wraps).
+bool parse_seed(const std::string& text, unsigned long long* out) {
+  if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) return false;
+  errno = 0;
+  *out = std::strtoull(text.c_str(), nullptr, 10);
+  return errno != ERANGE;
+}
+
 const CLI::Validator kSeed = CLI::Validator(
     [](std::string& text) -> std::string {
-      if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos)
-        return "a seed is a decimal number from 0 to 18446744073709551615, not " + text;
-      errno = 0;
-      std::strtoull(text.c_str(), nullptr, 10);
-      if (errno == ERANGE) return "a seed is a decimal number from 0 to 18446744073709551615, not " + text;
+      unsigned long long seed = 0;
+      if (!parse_seed(text, &seed)) return "a seed is a decimal number from 0 to 18446744073709551615, not " + text;
       return {};
     },
     "SEED");
@@ -597,18 +602,13 @@ struct RandomArgs {
 // fixedlight random: generated scenes through both drivers; failures cut down and written.
 int run_random(const RandomArgs& a) {
   fl::tools::DifferentialOptions o;
-  // N or A-B, each a decimal seed from 0 to 2^64 - 1 (digits only: no sign, nothing that wraps).
-  const auto seed_of = [](const std::string& text, unsigned long long* out) {
-    if (text.empty() || text.size() > 20 || text.find_first_not_of("0123456789") != std::string::npos) return false;
-    errno = 0;
-    *out = std::strtoull(text.c_str(), nullptr, 10);
-    return errno != ERANGE;
-  };
+  // N or A-B, each a seed (parse_seed).
   unsigned long long first = 0, last = 0;
   const std::size_t dash = a.seeds.find('-');
   const bool ok = dash == std::string::npos
-                      ? seed_of(a.seeds, &first) && seed_of(a.seeds, &last)
-                      : seed_of(a.seeds.substr(0, dash), &first) && seed_of(a.seeds.substr(dash + 1), &last) && first <= last;
+                      ? parse_seed(a.seeds, &first) && parse_seed(a.seeds, &last)
+                      : parse_seed(a.seeds.substr(0, dash), &first) && parse_seed(a.seeds.substr(dash + 1), &last) &&
+                            first <= last;
   if (!ok) {
     std::cerr << "fixedlight random: --seeds " << a.seeds
               << ": expected N or A-B, seeds from 0 to 18446744073709551615 with A <= B\n";
