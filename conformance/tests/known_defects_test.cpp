@@ -449,8 +449,11 @@ TEST_CASE("against llvmpipe a variation's trial judges colour sums by llvmpipe's
   }
 }
 
-TEST_CASE("a variation that mends only the colour sums, the signature left in the pixels, names both", "[conformance][defects]") {
-  const fc::SceneComparison c = compare_corpus("two_sided_back_specular_sums_shininess_zero.scn", fc::Driver::Llvmpipe);
+namespace {
+
+// shininess-zero-lit-exponent named by its variation, two-sided-back-material-x-only beside it by
+// its signature.
+void check_shininess_zero_with_back_x_only(const fc::SceneComparison& c) {
   INFO(c.reason);
   CHECK(c.verdict == fc::Verdict::KnownDefect);
   REQUIRE(c.defect != nullptr);
@@ -458,21 +461,20 @@ TEST_CASE("a variation that mends only the colour sums, the signature left in th
   REQUIRE(c.second_defect != nullptr);
   CHECK(c.second_defect->id == "two-sided-back-material-x-only");
   CHECK(c.second_by_signature);
+}
+
+}  // namespace
+
+TEST_CASE("a variation that mends only the colour sums, the signature left in the pixels, names both", "[conformance][defects]") {
+  const fc::SceneComparison c = compare_corpus("two_sided_back_specular_sums_shininess_zero.scn", fc::Driver::Llvmpipe);
+  check_shininess_zero_with_back_x_only(c);
   CHECK(c.third_defect == nullptr);  // no variation that changes nothing is named with them
 }
 
 TEST_CASE("a variation that leaves exactly the signature is named with it, though it moves the stale channels further",
           "[conformance][defects]") {
-  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe}) {
-    const fc::SceneComparison c = compare_corpus("two_sided_back_specular_attenuated_shininess_zero.scn", driver);
-    INFO(c.reason);
-    CHECK(c.verdict == fc::Verdict::KnownDefect);
-    REQUIRE(c.defect != nullptr);
-    CHECK(c.defect->id == "shininess-zero-lit-exponent");
-    REQUIRE(c.second_defect != nullptr);
-    CHECK(c.second_defect->id == "two-sided-back-material-x-only");
-    CHECK(c.second_by_signature);
-  }
+  for (fc::Driver driver : {fc::Driver::Llvmpipe, fc::Driver::Softpipe})
+    check_shininess_zero_with_back_x_only(compare_corpus("two_sided_back_specular_attenuated_shininess_zero.scn", driver));
 }
 
 TEST_CASE("defect recognition stops at the comparison's time limit and says so", "[conformance][defects]") {

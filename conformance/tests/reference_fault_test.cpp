@@ -13,6 +13,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <utility>
 
 #include "fixedlight/conformance/compare.h"
 #include "fixedlight/conformance/reference.h"
@@ -46,6 +47,15 @@ class FakeReference {
 
 const fs::path kScene = fs::path(FL_CORPUS_DIR) / "lecture_light.scn";
 
+// kScene through the reference under a time limit of 1 s, and the seconds it took.
+std::pair<fc::ReferenceRun, double> run_with_one_second_limit() {
+  fc::ReferenceOptions o;
+  o.time_limit_seconds = 1.0;
+  const auto start = std::chrono::steady_clock::now();
+  fc::ReferenceRun run = fc::run_reference(kScene, o);
+  return {std::move(run), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
 }  // namespace
 
 TEST_CASE("a reference killed by a signal is reported as crashed, with the signal", "[conformance][fault]") {
@@ -71,11 +81,7 @@ TEST_CASE("a reference that aborts is reported with SIGABRT", "[conformance][fau
 
 TEST_CASE("a reference that hangs is killed at the time limit and reported as timed out", "[conformance][fault]") {
   FakeReference hang("exec sleep 60");
-  fc::ReferenceOptions o;
-  o.time_limit_seconds = 1.0;
-  const auto start = std::chrono::steady_clock::now();
-  const fc::ReferenceRun run = fc::run_reference(kScene, o);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const auto [run, seconds] = run_with_one_second_limit();
   CHECK(run.status == fc::ReferenceRun::Status::TimedOut);
   CHECK_THAT(run.message, Catch::Contains("did not finish within"));
   CHECK(seconds < 10.0);  // killed, not waited for
@@ -228,11 +234,7 @@ TEST_CASE("a reference that closes its output and hangs, or leaves children behi
           "[conformance][fault]") {
   // It closed stdout, then slept: the parent waited for it for ever after the end of its output.
   FakeReference hang("exec >&-\nsleep 30 &\nsleep 30");
-  fc::ReferenceOptions o;
-  o.time_limit_seconds = 1.0;
-  const auto t0 = std::chrono::steady_clock::now();
-  const fc::ReferenceRun run = fc::run_reference(kScene, o);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto [run, seconds] = run_with_one_second_limit();
   CHECK(run.status == fc::ReferenceRun::Status::TimedOut);
   CHECK(seconds < 10.0);  // not the 30 s of its sleep (a bound, not a timing measurement)
   // Its children went with it: the whole process group is killed.
